@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB MENISCUS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source ${MENISCUS_BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE meniscus_lib benchmark::benchmark)
+endforeach()

@@ -1,0 +1,75 @@
+#pragma once
+// A validated, fully resolved case: every key has its value (given or default), in SI units.
+// Vectors are stored with `dimension` components; the engine converts them to Vec<Dim>.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace meniscus {
+
+// Bad input: names the file, the key and the reason. Thrown by the case reader, caught in main.
+class CaseError : public std::runtime_error {
+ public:
+  CaseError(std::string file, std::string key, std::string reason);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_, key_, reason_;
+};
+
+struct FluidParams {
+  double density = 1000.0;        // rho0, kg/m^3
+  double viscosity = 1.0e-3;      // dynamic, Pa s
+  double sound_speed = 20.0;      // c, m/s
+  double surface_tension = 0.0;   // sigma, N/m
+};
+
+struct DiscretizationParams {
+  double spacing = 2.5e-4;        // initial particle spacing dx, m
+  double smoothing_ratio = 1.0;   // h / dx
+  double xsph_epsilon = 0.5;      // Eq 4
+  int reorder_every = 50;         // steps between cell reorderings (0: never)
+};
+
+struct TimeParams {
+  double end = 0.0;                    // simulated seconds
+  double cfl = 0.25;                   // dt <= cfl h / c
+  double viscous = 0.25;               // dt <= viscous h^2 / nu
+  double surface_tension_limit = 0.25; // dt <= coef sqrt(rho h^3 / (2 pi sigma))
+  long max_steps = 0;                  // 0: unlimited
+};
+
+struct BodySpec {
+  std::string shape;                      // circle, ellipse, rectangle, sphere, ellipsoid, box
+  std::vector<double> center;             // dimension components
+  double radius = 0.0;                    // circle, sphere
+  std::vector<double> semi_axes;          // ellipse, ellipsoid
+  std::vector<double> size;               // rectangle, box (full side lengths)
+  std::vector<double> velocity;           // dimension components
+  std::vector<double> angular_velocity;   // 1 component in 2D, 3 in 3D, rad/s about center
+  std::string fill = "lattice";           // lattice (relaxed arrives with surface tension)
+};
+
+struct OutputParams {
+  double every = 1.0e-4;                  // simulated seconds between frames
+  std::vector<std::string> formats = {"vtu", "png"};  // vtu, png, csv
+  int diagnostics_every = 1;              // steps between diagnostics.csv rows
+};
+
+struct Case {
+  std::string source;  // the file it came from, or "<built-in default>"
+  std::string name;
+  int dimension = 2;
+  FluidParams fluid;
+  DiscretizationParams discretization;
+  TimeParams time;
+  std::vector<BodySpec> bodies;
+  OutputParams output;
+
+  double smoothing_length() const { return discretization.spacing * discretization.smoothing_ratio; }
+  bool wants(const std::string& format) const;
+};
+
+}  // namespace meniscus

@@ -1,0 +1,25 @@
+#pragma once
+// Small fixed-size vectors and matrices: the dimension is a template parameter everywhere.
+#include <Eigen/Core>
+
+namespace meniscus {
+
+template <int Dim>
+using Vec = Eigen::Matrix<double, Dim, 1>;
+template <int Dim>
+using Mat = Eigen::Matrix<double, Dim, Dim>;
+
+// Angular momentum is a scalar in 2D (z component) and a vector in 3D.
+template <int Dim>
+using AngularVec = Eigen::Matrix<double, Dim == 2 ? 1 : 3, 1>;
+
+template <int Dim>
+inline AngularVec<Dim> cross(const Vec<Dim>& a, const Vec<Dim>& b) {
+  if constexpr (Dim == 2) {
+    return AngularVec<2>(a.x() * b.y() - a.y() * b.x());
+  } else {
+    return a.cross(b);
+  }
+}
+
+}  // namespace meniscus

@@ -1,0 +1,62 @@
+#pragma once
+// Neighbour search by cell-linked list (Hockney & Eastwood): particles binned into cubic cells
+// of side >= the search radius, so each particle's neighbours lie in its own and the 3^Dim
+// adjacent cells. Binning is a counting sort, O(N); the neighbour lists are compressed rows
+// (CSR) built in two parallel passes (count, fill) so no thread ever shares a row.
+//
+// Lists are built for the owned particles [0, owned) and reach into every particle [0, n),
+// ghosts included. A particle is not its own neighbour. Within a row, neighbours appear in cell
+// scan order, which makes every sum over neighbours independent of the thread count.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "meniscus/core/vector.hpp"
+
+namespace meniscus {
+
+template <int Dim>
+class CellList {
+ public:
+  using V = Vec<Dim>;
+
+  // Largest number of cells the grid may hold, as a multiple of the particle count (plus a
+  // floor), so a stray particle far away cannot make the grid eat the memory.
+  static constexpr std::size_t kMaxCellsPerParticle = 64;
+
+  // Bins `positions` and builds the neighbour rows of the first `owned` of them: every j != i
+  // with |x_i - x_j| < radius.
+  void build(std::span<const V> positions, std::size_t owned, double radius);
+
+  double radius() const { return radius_; }
+  std::size_t owned() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
+
+  // Neighbours of particle i.
+  std::span<const std::uint32_t> neighbours(std::size_t i) const {
+    return {neighbours_.data() + row_start_[i], row_start_[i + 1] - row_start_[i]};
+  }
+  std::size_t total_pairs() const { return row_start_.empty() ? 0 : row_start_.back(); }
+
+  // Particle indices sorted by cell (scan order); a permutation for memory-locality reordering.
+  const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
+
+  std::size_t bytes() const;
+
+ private:
+  void bin(std::span<const V> positions, double radius);
+  template <class Visit>
+  void for_each_candidate(std::span<const V> positions, std::size_t i, Visit&& visit) const;
+
+  double radius_ = 0.0;
+  double cell_size_ = 0.0;
+  V origin_ = V::Zero();
+  Eigen::Matrix<std::int64_t, Dim, 1> dims_;
+  std::vector<std::uint32_t> cell_of_;     // per particle
+  std::vector<std::uint32_t> cell_start_;  // per cell + 1, into sorted_
+  std::vector<std::uint32_t> sorted_;      // particle indices grouped by cell
+  std::vector<std::size_t> row_start_;     // per owned particle + 1, into neighbours_
+  std::vector<std::uint32_t> neighbours_;
+};
+
+}  // namespace meniscus

@@ -1,0 +1,13 @@
+#pragma once
+// The physical and numerical constants the SPH right-hand side needs, in SI units.
+namespace meniscus {
+
+struct SphParams {
+  double rest_density = 1000.0;  // rho0
+  double sound_speed = 20.0;     // c in Eq 5
+  double viscosity = 1.0e-3;     // dynamic mu in Eq 6
+  double xsph_epsilon = 0.5;     // epsilon in Eq 4
+  double smoothing_length = 2.5e-4;
+};
+
+}  // namespace meniscus

@@ -1,0 +1,54 @@
+#include "meniscus/physics/momentum.hpp"
+
+namespace meniscus {
+namespace {
+
+template <int Dim, bool kViscous>
+void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                   const CubicSpline<Dim>& kernel, double epsilon) {
+  const std::size_t owned = store.owned;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    const Vec<Dim> xi = store.position[i];
+    const Vec<Dim> vi = store.velocity[i];
+    const double inv_rho2_i = 1.0 / (store.density[i] * store.density[i]);
+    const double p_term_i = store.pressure[i] * inv_rho2_i;
+    Mat<Dim> tau_term_i;
+    if constexpr (kViscous) tau_term_i = store.stress[i] * inv_rho2_i;
+    Vec<Dim> accel = Vec<Dim>::Zero();
+    Vec<Dim> xsph = Vec<Dim>::Zero();
+    for (const std::uint32_t j : cells.neighbours(i)) {
+      const Vec<Dim> x_ij = xi - store.position[j];
+      const double r = x_ij.norm();
+      const Vec<Dim> grad_w = x_ij * kernel.derivative_over_r(r);
+      const double m_j = store.mass[j];
+      const double inv_rho2_j = 1.0 / (store.density[j] * store.density[j]);
+      accel -= (m_j * (p_term_i + store.pressure[j] * inv_rho2_j)) * grad_w;
+      if constexpr (kViscous) {
+        accel += m_j * ((tau_term_i + store.stress[j] * inv_rho2_j) * grad_w);
+      }
+      xsph += (m_j / store.density[j] * kernel.value(r)) * (vi - store.velocity[j]);
+    }
+    store.acceleration[i] = accel + store.body_force[i] / store.density[i];
+    store.position_rate[i] = vi - epsilon * xsph;
+  }
+}
+
+}  // namespace
+
+template <int Dim>
+void momentum_and_xsph(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                       const CubicSpline<Dim>& kernel, const SphParams& params) {
+  if (params.viscosity > 0.0) {
+    momentum_pass<Dim, true>(store, cells, kernel, params.xsph_epsilon);
+  } else {
+    momentum_pass<Dim, false>(store, cells, kernel, params.xsph_epsilon);
+  }
+}
+
+template void momentum_and_xsph<2>(ParticleStore<2>&, const CellList<2>&, const CubicSpline<2>&,
+                                   const SphParams&);
+template void momentum_and_xsph<3>(ParticleStore<3>&, const CellList<3>&, const CubicSpline<3>&,
+                                   const SphParams&);
+
+}  // namespace meniscus

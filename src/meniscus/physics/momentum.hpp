@@ -1,0 +1,20 @@
+#pragma once
+// Eq (3): momentum, symmetric in i and j so that pair forces cancel exactly,
+//   dv_i/dt = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij
+//             + sum_j m_j (tau_i / rho_i^2 + tau_j / rho_j^2) . grad_i W_ij  +  f_i / rho_i,
+// and Eq (4): the XSPH position rate, dx_i/dt = v_i - eps sum_j (m_j / rho_j) v_ij W_ij.
+// Both are summed in one pass over the neighbours: they read the same pairs.
+#include "meniscus/core/particles.hpp"
+#include "meniscus/kernels/cubic_spline.hpp"
+#include "meniscus/neighbours/cell_list.hpp"
+#include "meniscus/physics/fluid_params.hpp"
+
+namespace meniscus {
+
+// Writes store.acceleration and store.position_rate for the owned particles. Reads density,
+// pressure, velocity, stress (only when viscosity > 0) and body_force of all particles.
+template <int Dim>
+void momentum_and_xsph(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                       const CubicSpline<Dim>& kernel, const SphParams& params);
+
+}  // namespace meniscus

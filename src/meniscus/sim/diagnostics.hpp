@@ -1,0 +1,52 @@
+#pragma once
+// Whole-body diagnostics of a particle set, written to diagnostics.csv.
+//   moment_xx = sum_i m_i (x_i - x_c)^2 / M   (mass-weighted second moment about the centroid, m^2)
+//   volume    = sum_i m_i / rho_i
+//   extent_x  = max_i x_i - min_i x_i
+//   angular momentum about the origin, sum_i m_i x_i x v_i (z component in 2D)
+// Sums are taken in fixed blocks of particles and the blocks added in order, so the values do
+// not depend on the thread count (needed for reproducible and bitwise-restartable runs).
+#include <string>
+#include <vector>
+
+#include "meniscus/core/particles.hpp"
+
+namespace meniscus {
+
+template <int Dim>
+struct Diagnostics {
+  long step = 0;
+  double time = 0.0;
+  double dt = 0.0;
+  double kinetic_energy = 0.0;
+  double compression_energy = 0.0;  // sum m e(rho), see equation_of_state.hpp
+  double mass = 0.0;
+  double volume = 0.0;
+  std::size_t surface_particles = 0;
+  Vec<Dim> centroid = Vec<Dim>::Zero();
+  Vec<Dim> moment = Vec<Dim>::Zero();  // diagonal second moments about the centroid
+  Vec<Dim> extent = Vec<Dim>::Zero();
+  Vec<Dim> momentum = Vec<Dim>::Zero();
+  AngularVec<Dim> angular_momentum = AngularVec<Dim>::Zero();
+  double max_speed = 0.0;
+  double min_density = 0.0;
+  double max_density = 0.0;
+};
+
+template <int Dim>
+class DiagnosticsCalculator {
+ public:
+  Diagnostics<Dim> compute(const ParticleStore<Dim>& store, double rest_density,
+                           double sound_speed);
+
+ private:
+  std::vector<char> scratch_;  // per-block partial sums, reused between calls
+};
+
+// The CSV header and one row (no trailing newline in the header; rows end with '\n').
+template <int Dim>
+std::string diagnostics_csv_header();
+template <int Dim>
+std::string diagnostics_csv_row(const Diagnostics<Dim>& d);
+
+}  // namespace meniscus

@@ -1,0 +1,137 @@
+#include "meniscus/sim/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "meniscus/integration/predictor_corrector.hpp"
+#include "meniscus/physics/density.hpp"
+#include "meniscus/physics/equation_of_state.hpp"
+#include "meniscus/physics/momentum.hpp"
+#include "meniscus/physics/viscous_stress.hpp"
+
+namespace meniscus {
+
+template <int Dim>
+Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
+    : params_{c.fluid.density, c.fluid.sound_speed, c.fluid.viscosity,
+              c.discretization.xsph_epsilon, c.smoothing_length()},
+      limits_(time_step_limits(c)),
+      kernel_(c.smoothing_length()),
+      store_(std::move(particles)),
+      reorder_every_(c.discretization.reorder_every),
+      dt_(limits_.dt()) {
+  density_next_.resize(store_.size());
+  order_.reserve(store_.size());
+  refresh();
+}
+
+template <int Dim>
+void Simulation<Dim>::refresh() {
+  rebuild_neighbours();
+  evaluate();
+  check_finite("initial state");
+}
+
+template <int Dim>
+void Simulation<Dim>::rebuild_neighbours() {
+  const double radius = kernel_.support_radius() * (1.0 + kSkin);
+  cells_.build(store_.position, store_.owned, radius);
+  if (reorder_every_ > 0 && steps_ % reorder_every_ == 0) {
+    // Reorder owned particles by cell so that neighbours sit close in memory; ghosts stay last.
+    order_.clear();
+    for (const std::uint32_t k : cells_.cell_order()) {
+      if (k < store_.owned) order_.push_back(k);
+    }
+    store_.permute(order_, permute_scratch_);
+    cells_.build(store_.position, store_.owned, radius);
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::evaluate() {
+  const std::size_t owned = store_.owned;
+  summation_density(store_, cells_, kernel_, density_next_);  // Eqs 1-2
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    store_.density[i] = density_next_[i];
+    store_.pressure[i] =
+        pressure_from_density(density_next_[i], params_.rest_density, params_.sound_speed);  // Eq 5
+  }
+  // A domain decomposition exchanges density and pressure of ghosts here.
+  if (params_.viscosity > 0.0) viscous_stress(store_, cells_, kernel_, params_.viscosity);  // Eq 6
+  momentum_and_xsph(store_, cells_, kernel_, params_);  // Eqs 3-4
+}
+
+template <int Dim>
+void Simulation<Dim>::step(double until) {
+  double dt = dt_;
+  // Land exactly on `until` rather than overshoot it or leave a sliver of a step.
+  if (time_ + dt * (1.0 + 1e-9) >= until) dt = until - time_;
+  if (!(dt > 0.0)) return;
+
+  predict_half_step(store_, dt);
+  // The lists were built at the start of the step; they stay exact while every particle is
+  // within half the skin of where it was.
+  double max_move2 = 0.0;
+  const std::size_t owned = store_.owned;
+#pragma omp parallel for schedule(static) reduction(max : max_move2)
+  for (std::size_t i = 0; i < owned; ++i) {
+    max_move2 = std::max(max_move2, (store_.position[i] - store_.position0[i]).squaredNorm());
+  }
+  const double allowed = 0.5 * kSkin * kernel_.support_radius();
+  if (max_move2 > allowed * allowed) {
+    cells_.build(store_.position, store_.owned, kernel_.support_radius() * (1.0 + kSkin));
+  }
+  evaluate();
+  correct_full_step(store_, dt);
+  time_ += dt;
+  ++steps_;
+  rebuild_neighbours();
+  evaluate();
+  check_finite("step");
+}
+
+template <int Dim>
+void Simulation<Dim>::check_finite(const char* stage) const {
+  std::size_t first = store_.owned;
+  const std::size_t owned = store_.owned;
+#pragma omp parallel for schedule(static) reduction(min : first)
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store_.position[i].allFinite() || !store_.velocity[i].allFinite() ||
+        !std::isfinite(store_.density[i]) || !store_.acceleration[i].allFinite()) {
+      first = std::min(first, i);
+    }
+  }
+  if (first == owned) return;
+  const std::size_t i = first;
+  const char* what = !store_.position[i].allFinite()   ? "position"
+                     : !store_.velocity[i].allFinite() ? "velocity"
+                     : !std::isfinite(store_.density[i]) ? "density"
+                                                         : "acceleration";
+  throw NumericalError(fmt::format(
+      "numerical failure ({}) at step {}, time {:.9g} s: particle {} has a non-finite {} "
+      "(density {:.6g}, speed {:.6g} m/s)",
+      stage, steps_, time_, store_.id[i], what, store_.density[i], store_.velocity[i].norm()));
+}
+
+template <int Dim>
+Diagnostics<Dim> Simulation<Dim>::diagnostics() {
+  Diagnostics<Dim> d = diagnostics_.compute(store_, params_.rest_density, params_.sound_speed);
+  d.step = steps_;
+  d.time = time_;
+  d.dt = dt_;
+  return d;
+}
+
+template <int Dim>
+std::size_t Simulation<Dim>::bytes() const {
+  return store_.bytes() + cells_.bytes() + density_next_.capacity() * sizeof(double) +
+         order_.capacity() * sizeof(std::size_t);
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace meniscus

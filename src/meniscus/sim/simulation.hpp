@@ -1,0 +1,84 @@
+#pragma once
+// One SPH simulation: particles, neighbours and the right-hand side of the paper's equations,
+// advanced by the predictor-corrector. Owns no output: the run driver decides what to write.
+//
+// Each evaluation of the right-hand side, in order:
+//   1. density by summation, Shepard-normalised on surface particles (Eqs 1-2);
+//   2. pressure from the equation of state (Eq 5);
+//   3. viscous stress tensor (Eq 6);
+//   4. body force per unit volume (surface tension arrives here; zero until then);
+//   5. momentum and XSPH position rate (Eqs 3-4).
+// Neighbour lists are rebuilt once per step with a skin, so that they stay exact for the
+// predicted state as long as no particle moves more than half the skin (checked each step).
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "meniscus/case/case.hpp"
+#include "meniscus/core/particles.hpp"
+#include "meniscus/integration/time_step.hpp"
+#include "meniscus/kernels/cubic_spline.hpp"
+#include "meniscus/neighbours/cell_list.hpp"
+#include "meniscus/physics/fluid_params.hpp"
+#include "meniscus/sim/diagnostics.hpp"
+
+namespace meniscus {
+
+// A numerical failure: names the step, time, particle and quantity.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+template <int Dim>
+class Simulation {
+ public:
+  // Extra search radius, as a fraction of the kernel support, kept in the neighbour lists.
+  static constexpr double kSkin = 0.1;
+
+  Simulation(const Case& c, ParticleStore<Dim> particles);
+
+  // Advances one step of size dt() (clipped so as not to pass `until`).
+  void step(double until = std::numeric_limits<double>::infinity());
+
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  double dt() const { return dt_; }
+  const TimeStepLimits& limits() const { return limits_; }
+  const SphParams& params() const { return params_; }
+  const CubicSpline<Dim>& kernel() const { return kernel_; }
+  const CellList<Dim>& cells() const { return cells_; }
+
+  const ParticleStore<Dim>& particles() const { return store_; }
+  // Mutable access for tests and set-up (surface flags, velocities); call refresh() after.
+  ParticleStore<Dim>& particles() { return store_; }
+  // Rebuilds neighbours and re-evaluates the right-hand side at the current state.
+  void refresh();
+
+  Diagnostics<Dim> diagnostics();
+
+  // Bytes held by particles and neighbour lists.
+  std::size_t bytes() const;
+
+ private:
+  void rebuild_neighbours();
+  void evaluate();
+  void check_finite(const char* stage) const;
+
+  SphParams params_;
+  TimeStepLimits limits_;
+  CubicSpline<Dim> kernel_;
+  ParticleStore<Dim> store_;
+  CellList<Dim> cells_;
+  PermutationScratch<Dim> permute_scratch_;
+  DiagnosticsCalculator<Dim> diagnostics_;
+  std::vector<double> density_next_;
+  std::vector<std::size_t> order_;
+  int reorder_every_ = 0;
+  double time_ = 0.0;
+  double dt_ = 0.0;
+  long steps_ = 0;
+};
+
+}  // namespace meniscus

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and physics tests: one binary, every tests/*_test.cpp file.
+file(GLOB MENISCUS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(meniscus_tests ${MENISCUS_TEST_SOURCES})
+target_compile_options(meniscus_tests PRIVATE -Wall -Wextra)
+target_link_libraries(meniscus_tests PRIVATE meniscus_lib GTest::gtest GTest::gtest_main
+  tomlplusplus::tomlplusplus)
+# Tests that drive the command line find the program and the case files here.
+target_compile_definitions(meniscus_tests PRIVATE
+  MENISCUS_EXE="$<TARGET_FILE:meniscus>"
+  MENISCUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(meniscus_tests meniscus)
+gtest_discover_tests(meniscus_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
