@@ -1,0 +1,136 @@
+#include "meniscus/io/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <system_error>
+#include <utility>
+
+namespace meniscus {
+namespace {
+
+std::string errno_text(int error) { return std::generic_category().message(error); }
+
+// Closes a descriptor on every path out of write_file_atomically.
+class Descriptor {
+ public:
+  explicit Descriptor(int fd) : fd_(fd) {}
+  ~Descriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Descriptor(const Descriptor&) = delete;
+  Descriptor& operator=(const Descriptor&) = delete;
+  int get() const { return fd_; }
+  // Returns 0 or the errno of close(); close errors can be the first sign of a full disk (NFS).
+  int close() {
+    const int fd = std::exchange(fd_, -1);
+    return ::close(fd) == 0 ? 0 : errno;
+  }
+
+ private:
+  int fd_;
+};
+
+// Returns 0 or errno; retries short writes and EINTR.
+int write_all(int fd, std::string_view bytes) {
+  const char* data = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    if (n == 0) return EIO;  // no progress and no reason: do not spin
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
+std::filesystem::path folder_of(const std::filesystem::path& path) {
+  const std::filesystem::path parent = path.parent_path();
+  return parent.empty() ? std::filesystem::path(".") : parent;
+}
+
+}  // namespace
+
+IoError::IoError(std::filesystem::path path, std::string reason, std::string_view action)
+    : std::runtime_error("cannot " + std::string(action) + " " + path.string() + ": " + reason),
+      path_(std::move(path)),
+      reason_(std::move(reason)) {}
+
+std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
+  std::filesystem::path tmp = path;
+  tmp += ".tmp";
+  return tmp;
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+  const std::filesystem::path tmp = temporary_path_for(path);
+  Descriptor fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+  if (fd.get() < 0) throw IoError(path, errno_text(errno));
+
+  int error = write_all(fd.get(), bytes);
+  // fsync before rename: otherwise a power loss can leave the new name pointing at empty blocks.
+  if (error == 0 && ::fsync(fd.get()) != 0) error = errno;
+  const int close_error = fd.close();
+  if (error == 0) error = close_error;
+  if (error == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) error = errno;
+  if (error != 0) {
+    ::unlink(tmp.c_str());
+    throw IoError(path, errno_text(error));
+  }
+
+  // Make the rename itself durable. The data is complete under its final name already, so a
+  // folder that cannot be fsynced (EINVAL on some file systems) is not an error.
+  Descriptor dir(::open(folder_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (dir.get() >= 0 && ::fsync(dir.get()) != 0 && errno != EINVAL && errno != EROFS) {
+    throw IoError(path, errno_text(errno));
+  }
+}
+
+AppendFile::AppendFile(std::filesystem::path path) : path_(std::move(path)) {
+  file_ = std::fopen(path_.c_str(), "ae");  // "e": O_CLOEXEC, so child processes do not inherit it
+  if (file_ == nullptr) throw IoError(path_, errno_text(errno));
+}
+
+AppendFile::~AppendFile() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+AppendFile::AppendFile(AppendFile&& other) noexcept
+    : path_(std::move(other.path_)), file_(std::exchange(other.file_, nullptr)) {}
+
+AppendFile& AppendFile::operator=(AppendFile&& other) noexcept {
+  if (this != &other) {
+    if (file_ != nullptr) std::fclose(file_);
+    path_ = std::move(other.path_);
+    file_ = std::exchange(other.file_, nullptr);
+  }
+  return *this;
+}
+
+void AppendFile::append(std::string_view bytes) {
+  if (file_ == nullptr) throw IoError(path_, "file is closed");
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
+    throw IoError(path_, errno_text(errno));
+  }
+}
+
+void AppendFile::flush() {
+  if (file_ == nullptr) throw IoError(path_, "file is closed");
+  if (std::fflush(file_) != 0) throw IoError(path_, errno_text(errno));
+}
+
+void AppendFile::close() {
+  if (file_ == nullptr) return;
+  const int flushed = std::fflush(file_);
+  const int flush_error = errno;
+  const int closed = std::fclose(std::exchange(file_, nullptr));
+  if (flushed != 0) throw IoError(path_, errno_text(flush_error));
+  if (closed != 0) throw IoError(path_, errno_text(errno));
+}
+
+}  // namespace meniscus
