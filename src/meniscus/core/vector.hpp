@@ -1,6 +1,7 @@
 #pragma once
 // Small fixed-size vectors and matrices: the dimension is a template parameter everywhere.
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross product
 
 namespace meniscus {
 

@@ -30,7 +30,7 @@ void CellList<Dim>::bin(std::span<const V> positions, double radius) {
     dims_[d] = static_cast<std::int64_t>((hi[d] - lo[d]) / cell_size_) + 1;
     cells *= static_cast<double>(dims_[d]);
   }
-  const double limit = static_cast<double>(kMaxCellsPerParticle * n + 4096);
+  const double limit = static_cast<double>(std::max<std::size_t>(kMaxCellsPerParticle * n, std::size_t{1} << 21));
   if (cells > limit) {
     throw std::runtime_error(fmt::format(
         "neighbour search: particles spread over {:.3g} m, which would need {:.3g} cells of "
