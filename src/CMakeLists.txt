@@ -1,6 +1,13 @@
 # The Meniscus library: everything but the command line.
 file(GLOB_RECURSE MENISCUS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/meniscus/*.cpp)
 configure_file(meniscus/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/meniscus/core/version.hpp @ONLY)
+# The built-in default case is cases/square_drop_2d.toml itself, embedded as a string; editing
+# the case file re-runs the configure step.
+set(MENISCUS_DEFAULT_CASE_FILE ${PROJECT_SOURCE_DIR}/cases/square_drop_2d.toml)
+file(READ ${MENISCUS_DEFAULT_CASE_FILE} MENISCUS_DEFAULT_CASE_TOML)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MENISCUS_DEFAULT_CASE_FILE})
+configure_file(meniscus/case/default_case.hpp.in
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/meniscus/case/default_case.hpp @ONLY)
 
 add_library(meniscus_lib STATIC ${MENISCUS_SOURCES})
 target_include_directories(meniscus_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

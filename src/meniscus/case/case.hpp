@@ -24,6 +24,8 @@ struct FluidParams {
   double viscosity = 1.0e-3;      // dynamic, Pa s
   double sound_speed = 20.0;      // c, m/s
   double surface_tension = 0.0;   // sigma, N/m
+
+  friend bool operator==(const FluidParams&, const FluidParams&) = default;
 };
 
 struct DiscretizationParams {
@@ -31,6 +33,8 @@ struct DiscretizationParams {
   double smoothing_ratio = 1.0;   // h / dx
   double xsph_epsilon = 0.5;      // Eq 4
   int reorder_every = 50;         // steps between cell reorderings (0: never)
+
+  friend bool operator==(const DiscretizationParams&, const DiscretizationParams&) = default;
 };
 
 struct TimeParams {
@@ -39,6 +43,8 @@ struct TimeParams {
   double viscous = 0.25;               // dt <= viscous h^2 / nu
   double surface_tension_limit = 0.25; // dt <= coef sqrt(rho h^3 / (2 pi sigma))
   long max_steps = 0;                  // 0: unlimited
+
+  friend bool operator==(const TimeParams&, const TimeParams&) = default;
 };
 
 struct BodySpec {
@@ -50,12 +56,16 @@ struct BodySpec {
   std::vector<double> velocity;           // dimension components
   std::vector<double> angular_velocity;   // 1 component in 2D, 3 in 3D, rad/s about center
   std::string fill = "lattice";           // lattice (relaxed arrives with surface tension)
+
+  friend bool operator==(const BodySpec&, const BodySpec&) = default;
 };
 
 struct OutputParams {
   double every = 1.0e-4;                  // simulated seconds between frames
   std::vector<std::string> formats = {"vtu", "png"};  // vtu, png, csv
   int diagnostics_every = 1;              // steps between diagnostics.csv rows
+
+  friend bool operator==(const OutputParams&, const OutputParams&) = default;
 };
 
 struct Case {
@@ -70,6 +80,9 @@ struct Case {
 
   double smoothing_length() const { return discretization.spacing * discretization.smoothing_ratio; }
   bool wants(const std::string& format) const;
+
+  // Field by field, `source` included (the round trip of resolved_case_toml is tested with it).
+  friend bool operator==(const Case&, const Case&) = default;
 };
 
 }  // namespace meniscus

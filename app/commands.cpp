@@ -1,0 +1,19 @@
+#include "commands.hpp"
+
+namespace meniscus {
+
+int Commands::dispatch() const {
+  for (const auto& [sub, action] : entries) {
+    if (sub->parsed()) return action();
+  }
+  return 2;
+}
+
+Commands register_commands(CLI::App& app) {
+  Commands commands;
+  register_run(app, commands);
+  register_check(app, commands);
+  return commands;
+}
+
+}  // namespace meniscus

@@ -1,0 +1,10 @@
+#pragma once
+// Exit codes of the meniscus program, documented in the README.
+namespace meniscus {
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;    // anything unexpected
+inline constexpr int kExitUsage = 2;      // bad command line
+inline constexpr int kExitBadCase = 3;    // the case file (or a --set) is invalid
+inline constexpr int kExitIo = 4;         // a file could not be written or read
+inline constexpr int kExitNumerical = 5;  // the run stopped on a numerical failure
+}  // namespace meniscus

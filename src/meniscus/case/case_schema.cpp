@@ -1,0 +1,505 @@
+#include "meniscus/case/case_schema.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace meniscus {
+namespace {
+
+Bound above(double v) { return Bound{v, false}; }
+Bound at_least(double v) { return Bound{v, true}; }
+Bound at_most(double v) { return Bound{v, true}; }
+
+// Accessor helpers: the schema stores plain function pointers (captureless lambdas), which keeps
+// the table a constant with no state of its own.
+double as_float(const KeyValue& v) { return std::get<double>(v); }
+std::int64_t as_integer(const KeyValue& v) { return std::get<std::int64_t>(v); }
+const std::string& as_string(const KeyValue& v) { return std::get<std::string>(v); }
+const std::vector<double>& as_floats(const KeyValue& v) { return std::get<std::vector<double>>(v); }
+const std::vector<std::string>& as_strings(const KeyValue& v) {
+  return std::get<std::vector<std::string>>(v);
+}
+
+std::vector<KeySpec> build_schema() {
+  using P = Presence;
+  using T = KeyType;
+  std::vector<KeySpec> s;
+  auto add = [&s](KeySpec k) { s.push_back(std::move(k)); };
+
+  // ---- top level
+  add({.path = "name",
+       .type = T::kString,
+       .presence = P::kRequired,
+       .description = "case name, used for output folders and plot titles",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.name = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.name; }});
+  add({.path = "dimension",
+       .type = T::kInteger,
+       .presence = P::kRequired,
+       .choices = {"2", "3"},
+       .description = "spatial dimension",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.dimension = static_cast<int>(as_integer(v)); },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return static_cast<std::int64_t>(c.dimension);
+       }});
+
+  // ---- [fluid]
+  add({.path = "fluid.density",
+       .type = T::kFloat,
+       .presence = P::kRequired,
+       .lower = above(0),
+       .unit = "kg/m^3",
+       .description = "rest density rho0 (Eq 5)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.fluid.density = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.fluid.density; }});
+  add({.path = "fluid.viscosity",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 1.0e-3,
+       .lower = at_least(0),
+       .unit = "Pa s",
+       .description = "dynamic viscosity mu (Eq 6)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.fluid.viscosity = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.fluid.viscosity; }});
+  add({.path = "fluid.sound_speed",
+       .type = T::kFloat,
+       .presence = P::kRequired,
+       .lower = above(0),
+       .unit = "m/s",
+       .description = "artificial sound speed c in p = c^2 (rho - rho0) (Eq 5); >= 10x flow speed",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.fluid.sound_speed = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.fluid.sound_speed; }});
+  add({.path = "fluid.surface_tension",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.0,
+       .lower = at_least(0),
+       .unit = "N/m",
+       .description = "surface tension coefficient sigma (Eq 7)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.fluid.surface_tension = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.fluid.surface_tension; }});
+
+  // ---- [discretization]
+  add({.path = "discretization.spacing",
+       .type = T::kFloat,
+       .presence = P::kRequired,
+       .lower = above(0),
+       .unit = "m",
+       .description = "initial particle spacing dx (also the surface delta 1/dx, Eq 7)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.spacing = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.discretization.spacing; }});
+  add({.path = "discretization.smoothing_ratio",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 1.0,
+       .lower = at_least(0.5),
+       .upper = at_most(3.0),
+       .description = "smoothing length h / dx (the paper uses h = dx)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.smoothing_ratio = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return c.discretization.smoothing_ratio;
+       }});
+  add({.path = "discretization.xsph_epsilon",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.5,
+       .lower = at_least(0),
+       .upper = at_most(1),
+       .description = "XSPH velocity smoothing epsilon (Eq 4)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.xsph_epsilon = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return c.discretization.xsph_epsilon;
+       }});
+  add({.path = "discretization.reorder_every",
+       .type = T::kInteger,
+       .presence = P::kDefault,
+       .default_value = std::int64_t{50},
+       .lower = at_least(0),
+       .unit = "steps",
+       .description = "interval between spatial reorderings (0: never)",
+       .set =
+           [](Case& c, std::size_t, const KeyValue& v) {
+             c.discretization.reorder_every = static_cast<int>(as_integer(v));
+           },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return static_cast<std::int64_t>(c.discretization.reorder_every);
+       }});
+
+  // ---- [time]
+  add({.path = "time.end",
+       .type = T::kFloat,
+       .presence = P::kRequired,
+       .lower = above(0),
+       .unit = "s",
+       .description = "simulated end time",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.time.end = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.time.end; }});
+  add({.path = "time.cfl",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.25,
+       .lower = above(0),
+       .upper = at_most(1),
+       .description = "acoustic limit: dt <= cfl h / c",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.time.cfl = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.time.cfl; }});
+  add({.path = "time.viscous",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.25,
+       .lower = above(0),
+       .upper = at_most(1),
+       .description = "viscous limit: dt <= viscous h^2 / nu",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.time.viscous = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.time.viscous; }});
+  add({.path = "time.surface_tension_limit",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.25,
+       .lower = above(0),
+       .upper = at_most(1),
+       .description = "capillary limit: dt <= coef sqrt(rho h^3 / (2 pi sigma))",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.time.surface_tension_limit = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.time.surface_tension_limit; }});
+  add({.path = "time.max_steps",
+       .type = T::kInteger,
+       .presence = P::kDefault,
+       .default_value = std::int64_t{0},
+       .lower = at_least(0),
+       .unit = "steps",
+       .description = "step limit (0: unlimited)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.time.max_steps = static_cast<long>(as_integer(v)); },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return static_cast<std::int64_t>(c.time.max_steps);
+       }});
+
+  // ---- [[body]]: shape first, it decides which keys below apply.
+  add({.path = "body.shape",
+       .type = T::kString,
+       .presence = P::kRequired,
+       .choices = {"circle", "ellipse", "rectangle", "sphere", "ellipsoid", "box"},
+       .description = "body shape (circle/ellipse/rectangle in 2D, sphere/ellipsoid/box in 3D)",
+       .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].shape = as_string(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].shape; }});
+  add({.path = "body.center",
+       .type = T::kFloatVector,
+       .presence = P::kRequired,
+       .unit = "m",
+       .description = "centre of the body (the lattice is anchored here)",
+       .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].center = as_floats(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].center; }});
+  add({.path = "body.radius",
+       .type = T::kFloat,
+       .presence = P::kShapeSpecific,
+       .lower = above(0),
+       .shapes = {"circle", "sphere"},
+       .unit = "m",
+       .description = "radius",
+       .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].radius = as_float(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].radius; }});
+  add({.path = "body.semi_axes",
+       .type = T::kFloatVector,
+       .presence = P::kShapeSpecific,
+       .lower = above(0),
+       .shapes = {"ellipse", "ellipsoid"},
+       .unit = "m",
+       .description = "semi-axes along x, y (, z)",
+       .set = [](Case& c, std::size_t b,
+                 const KeyValue& v) { c.bodies[b].semi_axes = as_floats(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].semi_axes; }});
+  add({.path = "body.size",
+       .type = T::kFloatVector,
+       .presence = P::kShapeSpecific,
+       .lower = above(0),
+       .shapes = {"rectangle", "box"},
+       .unit = "m",
+       .description = "full side lengths along x, y (, z)",
+       .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].size = as_floats(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].size; }});
+  add({.path = "body.velocity",
+       .type = T::kFloatVector,
+       .presence = P::kDefault,
+       .default_value = std::vector<double>{},
+       .unit = "m/s",
+       .description = "initial velocity of the centre",
+       .set = [](Case& c, std::size_t b,
+                 const KeyValue& v) { c.bodies[b].velocity = as_floats(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].velocity; }});
+  add({.path = "body.angular_velocity",
+       .type = T::kRotation,
+       .presence = P::kDefault,
+       .default_value = std::vector<double>{},
+       .unit = "rad/s",
+       .description = "initial rigid rotation about the centre (a number in 2D, a 3-vector in 3D)",
+       .set = [](Case& c, std::size_t b,
+                 const KeyValue& v) { c.bodies[b].angular_velocity = as_floats(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue {
+         return c.bodies[b].angular_velocity;
+       }});
+  add({.path = "body.fill",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("lattice"),
+       .choices = {"lattice"},
+       .description =
+           "initial particle layout (lattice: centre + (k + 0 or 1/2) dx per axis, see fill.hpp)",
+       .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].fill = as_string(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].fill; }});
+
+  // ---- [output]
+  add({.path = "output.every",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 1.0e-4,
+       .lower = above(0),
+       .unit = "s",
+       .description = "simulated time between output frames",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.output.every = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.output.every; }});
+  add({.path = "output.formats",
+       .type = T::kStringArray,
+       .presence = P::kDefault,
+       .default_value = std::vector<std::string>{"vtu", "png"},
+       .choices = {"vtu", "png", "csv"},
+       .description = "frame formats to write (may be empty)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.output.formats = as_strings(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.output.formats; }});
+  add({.path = "output.diagnostics_every",
+       .type = T::kInteger,
+       .presence = P::kDefault,
+       .default_value = std::int64_t{1},
+       .lower = at_least(1),
+       .unit = "steps",
+       .description = "interval between diagnostics.csv rows",
+       .set =
+           [](Case& c, std::size_t, const KeyValue& v) {
+             c.output.diagnostics_every = static_cast<int>(as_integer(v));
+           },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return static_cast<std::int64_t>(c.output.diagnostics_every);
+       }});
+  return s;
+}
+
+std::string join(const std::vector<std::string>& items, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += sep;
+    out += items[i];
+  }
+  return out;
+}
+
+// Built by appending: "[" + join(...) trips a GCC 12 -Wrestrict false positive.
+std::string bracketed(const std::vector<std::string>& items) {
+  std::string out = "[";
+  out += join(items, ", ");
+  out += ']';
+  return out;
+}
+
+// Shortest text that reads back to the same double, exponent without leading zeros ("2e-4",
+// not "2e-04"; both are valid TOML).
+std::string shortest(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  std::string text(buffer, result.ptr);
+  const auto e = text.find('e');
+  if (e != std::string::npos) {
+    std::size_t digits = e + 1;
+    if (digits < text.size() && (text[digits] == '-' || text[digits] == '+')) ++digits;
+    if (text[digits - 1] == '+') text.erase(--digits, 1);
+    while (digits + 1 < text.size() && text[digits] == '0') text.erase(digits, 1);
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string_view KeySpec::table() const {
+  const auto dot = path.find('.');
+  return dot == std::string::npos ? std::string_view{} : std::string_view(path).substr(0, dot);
+}
+
+std::string_view KeySpec::name() const {
+  const auto dot = path.find('.');
+  return dot == std::string::npos ? std::string_view(path) : std::string_view(path).substr(dot + 1);
+}
+
+bool KeySpec::applies_to(std::string_view shape) const {
+  if (presence != Presence::kShapeSpecific) return true;
+  return std::find(shapes.begin(), shapes.end(), shape) != shapes.end();
+}
+
+const std::vector<KeySpec>& case_schema() {
+  // Built once, never modified: a constant table, not state.
+  static const std::vector<KeySpec> schema = build_schema();
+  return schema;
+}
+
+const KeySpec* find_key_spec(std::string_view path) {
+  for (const auto& spec : case_schema()) {
+    if (spec.path == path) return &spec;
+  }
+  return nullptr;
+}
+
+const std::vector<std::string>& case_tables() {
+  static const std::vector<std::string> tables = {"fluid", "discretization", "time", "body",
+                                                  "output"};
+  return tables;
+}
+
+int shape_dimension(std::string_view shape) {
+  if (shape == "circle" || shape == "ellipse" || shape == "rectangle") return 2;
+  if (shape == "sphere" || shape == "ellipsoid" || shape == "box") return 3;
+  return 0;
+}
+
+std::string describe_type(const KeySpec& spec, int dimension) {
+  switch (spec.type) {
+    case KeyType::kFloat:
+      return "a number";
+    case KeyType::kInteger:
+      return "an integer";
+    case KeyType::kString:
+      return "a string";
+    case KeyType::kFloatVector:
+      return dimension == 2 || dimension == 3 ? fmt::format("{} numbers", dimension)
+                                              : "a vector of `dimension` numbers";
+    case KeyType::kRotation:
+      if (dimension == 2) return "a number (rotation about z)";
+      if (dimension == 3) return "3 numbers";
+      return "a number in 2D, 3 numbers in 3D";
+    case KeyType::kStringArray:
+      return "an array of strings";
+  }
+  return "?";
+}
+
+std::string describe_bounds(const KeySpec& spec) {
+  if (spec.lower && spec.upper) {
+    return fmt::format("in {}{}, {}{}", spec.lower->inclusive ? '[' : '(',
+                       shortest(spec.lower->value), shortest(spec.upper->value),
+                       spec.upper->inclusive ? ']' : ')');
+  }
+  if (spec.lower) {
+    return fmt::format("{} {}", spec.lower->inclusive ? ">=" : ">", shortest(spec.lower->value));
+  }
+  if (spec.upper) {
+    return fmt::format("{} {}", spec.upper->inclusive ? "<=" : "<", shortest(spec.upper->value));
+  }
+  return "";
+}
+
+std::string describe_choices(const KeySpec& spec) {
+  if (spec.choices.empty()) return "";
+  if (spec.choices.size() == 1) return spec.choices[0];
+  if (spec.choices.size() == 2) return spec.choices[0] + " or " + spec.choices[1];
+  return "one of " + join(spec.choices, ", ");
+}
+
+std::string describe_constraint(const KeySpec& spec) {
+  const bool per_element = spec.type == KeyType::kFloatVector || spec.type == KeyType::kRotation ||
+                           spec.type == KeyType::kStringArray;
+  std::string text = spec.choices.empty() ? describe_bounds(spec) : describe_choices(spec);
+  if (spec.choices.size() == 1) text = "only " + text;
+  return per_element && !text.empty() ? "each " + text : text;
+}
+
+std::string describe_presence(const KeySpec& spec) {
+  switch (spec.presence) {
+    case Presence::kRequired:
+      return "required";
+    case Presence::kShapeSpecific:
+      return "required for " + join(spec.shapes, ", ") + ", forbidden otherwise";
+    case Presence::kDefault:
+      if (const auto* v = std::get_if<std::vector<double>>(&spec.default_value); v && v->empty()) {
+        return "default zeros";
+      }
+      return "default " + toml_value_text(spec, spec.default_value, 3);
+  }
+  return "";
+}
+
+std::string toml_float_text(double value) {
+  std::string text = shortest(value);
+  // TOML reads "1" as an integer; keep floats floats on the way back.
+  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
+  return text;
+}
+
+std::string toml_string_text(std::string_view value) {
+  std::string out = "\"";
+  for (const char ch : value) {
+    const auto u = static_cast<unsigned char>(ch);
+    switch (ch) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (u < 0x20 || u == 0x7f) {
+          out += fmt::format("\\u{:04X}", u);
+        } else {
+          out += ch;
+        }
+    }
+  }
+  out += '"';
+  return out;
+}
+
+std::string toml_value_text(const KeySpec& spec, const KeyValue& value, int dimension) {
+  if (const auto* d = std::get_if<double>(&value)) return toml_float_text(*d);
+  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
+  if (const auto* s = std::get_if<std::string>(&value)) return toml_string_text(*s);
+  if (const auto* v = std::get_if<std::vector<double>>(&value)) {
+    if (spec.type == KeyType::kRotation && dimension == 2 && v->size() == 1) {
+      return toml_float_text((*v)[0]);
+    }
+    std::vector<std::string> items;
+    for (const double x : *v) items.push_back(toml_float_text(x));
+    return bracketed(items);
+  }
+  const auto& strings = std::get<std::vector<std::string>>(value);
+  std::vector<std::string> items;
+  for (const auto& s : strings) items.push_back(toml_string_text(s));
+  return bracketed(items);
+}
+
+std::string describe_schema() {
+  std::string out;
+  for (const auto& spec : case_schema()) {
+    const std::string key = spec.is_body_key() ? "body[i]." + std::string(spec.name()) : spec.path;
+    const std::string constraint = describe_constraint(spec);
+    out += fmt::format("{}: {}; {}{}{}\n    {}\n", key, describe_type(spec, 0),
+                       describe_presence(spec), constraint.empty() ? "" : "; " + constraint,
+                       spec.unit.empty() ? "" : "; " + spec.unit, spec.description);
+  }
+  return out;
+}
+
+}  // namespace meniscus

@@ -1,0 +1,54 @@
+#pragma once
+// Initial particles: each body filled with a Cartesian lattice of spacing dx anchored at its
+// centre, clipped to the shape: points at centre + (k + phase_a) dx along axis a, k integer.
+// The phase is 1/2 (half-spacing offset) when the body's extent along the axis is close to an
+// even number of spacings and 0 when close to an odd number, so the outermost points sit half a
+// spacing inside the surface on the axes: a rectangle of side 30 dx holds exactly 30 x 30
+// particles, a box of side 25 dx exactly 25^3 (a half offset alone would give 24^3), and every
+// body is symmetric about its centre either way.
+#include <cstddef>
+
+#include "meniscus/case/case.hpp"
+#include "meniscus/core/particles.hpp"
+#include "meniscus/setup/shapes.hpp"
+
+namespace meniscus {
+
+// More than this is refused before anything is allocated (a typo in the spacing, usually).
+inline constexpr double kMaxParticles = 50.0e6;
+// Rough bytes per particle, all fields and neighbour lists included (for the refusal message).
+inline constexpr double kBytesPerParticle2d = 600.0;
+inline constexpr double kBytesPerParticle3d = 1000.0;
+
+// Particles of all bodies: mass rho0 dx^Dim, density rho0, velocity = body velocity +
+// angular_velocity x (x - centre), body index = position in case.bodies. Bodies in order, each
+// in lattice order (x fastest). Expects a validated case of dimension Dim.
+template <int Dim>
+ParticleStore<Dim> fill_bodies(const Case& c);
+
+// The phase per axis (0 or 1/2, in spacings): 1/2 where round(2 half_extent / dx) is even.
+template <int Dim>
+Vec<Dim> lattice_phase(const Shape<Dim>& shape, double dx);
+
+// Lattice points of `shape` at spacing dx (what fill_bodies creates for it).
+template <int Dim>
+std::size_t count_lattice_points(const Shape<Dim>& shape, double dx);
+
+// Sum over bodies of volume / dx^Dim: the particle count without filling.
+double estimate_particle_count(const Case& c);
+
+// Refuses, with CaseError, a case whose bodies cannot be filled sensibly:
+//   key discretization.spacing: more than kMaxParticles particles (estimated, nothing filled);
+//   key body[i]: body i yields no particles;
+//   key body[j]: a lattice point of body i lies inside body j ("overlaps body[i]").
+// The case reader calls it, so a bad case is refused before any output is written.
+void validate_geometry(const Case& c);
+
+extern template ParticleStore<2> fill_bodies<2>(const Case&);
+extern template ParticleStore<3> fill_bodies<3>(const Case&);
+extern template Vec<2> lattice_phase<2>(const Shape<2>&, double);
+extern template Vec<3> lattice_phase<3>(const Shape<3>&, double);
+extern template std::size_t count_lattice_points<2>(const Shape<2>&, double);
+extern template std::size_t count_lattice_points<3>(const Shape<3>&, double);
+
+}  // namespace meniscus
