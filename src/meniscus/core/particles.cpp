@@ -29,6 +29,9 @@ void ParticleStore<Dim>::permute(const std::vector<std::size_t>& order,
   apply_order(position0, order, s.vectors);
   apply_order(velocity0, order, s.vectors);
   apply_order(pressure, order, s.scalars);
+  apply_order(volume, order, s.scalars);
+  apply_order(pressure_term, order, s.scalars);
+  apply_order(inv_density2, order, s.scalars);
   apply_order(acceleration, order, s.vectors);
   apply_order(position_rate, order, s.vectors);
   apply_order(body_force, order, s.vectors);
@@ -44,7 +47,8 @@ template <int Dim>
 std::size_t ParticleStore<Dim>::bytes() const {
   return field_bytes(position) + field_bytes(velocity) + field_bytes(mass) +
          field_bytes(density) + field_bytes(position0) + field_bytes(velocity0) +
-         field_bytes(pressure) + field_bytes(acceleration) + field_bytes(position_rate) +
+         field_bytes(pressure) + field_bytes(volume) + field_bytes(pressure_term) +
+         field_bytes(inv_density2) + field_bytes(acceleration) + field_bytes(position_rate) +
          field_bytes(body_force) + field_bytes(stress) + field_bytes(surface) +
          field_bytes(normal) + field_bytes(curvature) + field_bytes(id) + field_bytes(body);
 }

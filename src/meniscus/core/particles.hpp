@@ -40,6 +40,9 @@ struct ParticleStore {
 
   // Derived each evaluation.
   std::vector<double> pressure;
+  std::vector<double> volume;          // m / rho, read by every pair loop
+  std::vector<double> pressure_term;   // p / rho^2 (Eq 3)
+  std::vector<double> inv_density2;    // 1 / rho^2 (Eq 3, viscous term)
   std::vector<V> acceleration;
   std::vector<V> position_rate;   // dx/dt after the XSPH correction (Eq 4)
   std::vector<V> body_force;      // per-particle force per unit volume, N/m^dim (Eq 3, f)
@@ -68,6 +71,9 @@ struct ParticleStore {
     position0.resize(n, V::Zero());
     velocity0.resize(n, V::Zero());
     pressure.resize(n, 0.0);
+    volume.resize(n, 0.0);
+    pressure_term.resize(n, 0.0);
+    inv_density2.resize(n, 0.0);
     acceleration.resize(n, V::Zero());
     position_rate.resize(n, V::Zero());
     body_force.resize(n, V::Zero());

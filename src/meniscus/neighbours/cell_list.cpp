@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -59,6 +61,9 @@ void CellList<Dim>::bin(std::span<const V> positions, double radius) {
   for (std::size_t i = 0; i < n; ++i) sorted_[cell_start_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   for (std::size_t c = num_cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
   cell_start_[0] = 0;
+  sorted_position_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) sorted_position_[k] = positions[sorted_[k]];
 }
 
 template <int Dim>
@@ -73,22 +78,25 @@ void CellList<Dim>::for_each_candidate(std::span<const V> positions, std::size_t
   }
   const V xi = positions[i];
   const double r2 = radius_ * radius_;
-  auto scan_cell = [&](std::int64_t cell) {
-    for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-      const std::uint32_t j = sorted_[k];
-      if (j == i) continue;
-      if ((positions[j] - xi).squaredNorm() < r2) visit(j);
+  // The cells x-1..x+1 of one (y, z) row are consecutive in the sorted arrays: one range each.
+  const std::int64_t x_lo = std::max<std::int64_t>(c[0] - 1, 0);
+  const std::int64_t x_hi = std::min(c[0] + 1, dims_[0] - 1);
+  auto scan_row = [&](std::int64_t row_first_cell) {
+    const std::uint32_t end = cell_start_[row_first_cell + (x_hi - x_lo) + 1];
+    for (std::uint32_t k = cell_start_[row_first_cell]; k < end; ++k) {
+      if ((sorted_position_[k] - xi).squaredNorm() < r2) {
+        const std::uint32_t j = sorted_[k];
+        if (j != i) visit(j);
+      }
     }
   };
   if constexpr (Dim == 2) {
     for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
-      for (std::int64_t x = std::max<std::int64_t>(c[0] - 1, 0); x <= std::min(c[0] + 1, dims_[0] - 1); ++x)
-        scan_cell(y * dims_[0] + x);
+      scan_row(y * dims_[0] + x_lo);
   } else {
     for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims_[2] - 1); ++z)
       for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
-        for (std::int64_t x = std::max<std::int64_t>(c[0] - 1, 0); x <= std::min(c[0] + 1, dims_[0] - 1); ++x)
-          scan_cell((z * dims_[1] + y) * dims_[0] + x);
+        scan_row((z * dims_[1] + y) * dims_[0] + x_lo);
   }
 }
 
@@ -99,31 +107,41 @@ void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, doubl
     throw std::length_error("neighbour search: more than 2^32 particles");
   }
   bin(positions, radius);
-  row_start_.resize(owned + 1);
-  row_start_[0] = 0;
-  // Pass 1: count each row.
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < owned; ++i) {
-    std::size_t count = 0;
-    for_each_candidate(positions, i, [&](std::uint32_t) { ++count; });
-    row_start_[i + 1] = count;
+  row_begin_.resize(owned);
+  row_count_.resize(owned);
+  const auto max_threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (thread_rows_.size() < max_threads) thread_rows_.resize(max_threads);
+  std::size_t total = 0;
+#pragma omp parallel reduction(+ : total)
+  {
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = owned * t / threads, hi = owned * (t + 1) / threads;
+    std::vector<std::uint32_t>& rows = thread_rows_[t];
+    rows.clear();  // keeps its capacity: no allocation once the lists have reached their size
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t start = rows.size();
+      for_each_candidate(positions, i, [&](std::uint32_t j) { rows.push_back(j); });
+      row_count_[i] = static_cast<std::uint32_t>(rows.size() - start);
+    }
+    // Pointers only once the buffer has stopped growing.
+    const std::uint32_t* cursor = rows.data();
+    for (std::size_t i = lo; i < hi; ++i) {
+      row_begin_[i] = cursor;
+      cursor += row_count_[i];
+    }
+    total += rows.size();
   }
-  for (std::size_t i = 0; i < owned; ++i) row_start_[i + 1] += row_start_[i];
-  // Grow with headroom so that later steps (slightly denser) do not reallocate.
-  if (neighbours_.capacity() < row_start_[owned]) neighbours_.reserve(row_start_[owned] * 5 / 4);
-  neighbours_.resize(row_start_[owned]);
-  // Pass 2: fill each row.
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < owned; ++i) {
-    std::size_t k = row_start_[i];
-    for_each_candidate(positions, i, [&](std::uint32_t j) { neighbours_[k++] = j; });
-  }
+  total_pairs_ = total;
 }
 
 template <int Dim>
 std::size_t CellList<Dim>::bytes() const {
+  std::size_t buffers = 0;
+  for (const auto& rows : thread_rows_) buffers += rows.capacity() * 4;
   return cell_of_.capacity() * 4 + cell_start_.capacity() * 4 + sorted_.capacity() * 4 +
-         row_start_.capacity() * sizeof(std::size_t) + neighbours_.capacity() * 4;
+         sorted_position_.capacity() * sizeof(V) + row_begin_.capacity() * sizeof(void*) +
+         row_count_.capacity() * 4 + buffers;
 }
 
 template class CellList<2>;

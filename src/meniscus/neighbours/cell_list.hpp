@@ -2,7 +2,9 @@
 // Neighbour search by cell-linked list (Hockney & Eastwood): particles binned into cubic cells
 // of side >= the search radius, so each particle's neighbours lie in its own and the 3^Dim
 // adjacent cells. Binning is a counting sort, O(N); the neighbour lists are compressed rows
-// (CSR) built in two parallel passes (count, fill) so no thread ever shares a row.
+// built in one parallel pass: each thread writes the rows of its own contiguous range of
+// particles into its own buffer, kept between builds, and each row is found by its start and
+// length there.
 //
 // Lists are built for the owned particles [0, owned) and reach into every particle [0, n),
 // ghosts included. A particle is not its own neighbour. Within a row, neighbours appear in cell
@@ -30,13 +32,13 @@ class CellList {
   void build(std::span<const V> positions, std::size_t owned, double radius);
 
   double radius() const { return radius_; }
-  std::size_t owned() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
+  std::size_t owned() const { return row_begin_.size(); }
 
   // Neighbours of particle i.
   std::span<const std::uint32_t> neighbours(std::size_t i) const {
-    return {neighbours_.data() + row_start_[i], row_start_[i + 1] - row_start_[i]};
+    return {row_begin_[i], row_count_[i]};
   }
-  std::size_t total_pairs() const { return row_start_.empty() ? 0 : row_start_.back(); }
+  std::size_t total_pairs() const { return total_pairs_; }
 
   // Particle indices sorted by cell (scan order); a permutation for memory-locality reordering.
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
@@ -55,8 +57,11 @@ class CellList {
   std::vector<std::uint32_t> cell_of_;     // per particle
   std::vector<std::uint32_t> cell_start_;  // per cell + 1, into sorted_
   std::vector<std::uint32_t> sorted_;      // particle indices grouped by cell
-  std::vector<std::size_t> row_start_;     // per owned particle + 1, into neighbours_
-  std::vector<std::uint32_t> neighbours_;
+  std::vector<V> sorted_position_;         // positions in the same order: candidates stream
+  std::vector<const std::uint32_t*> row_begin_;  // per owned particle, into a thread's buffer
+  std::vector<std::uint32_t> row_count_;
+  std::vector<std::vector<std::uint32_t>> thread_rows_;  // per-thread buffers, kept between builds
+  std::size_t total_pairs_ = 0;
 };
 
 }  // namespace meniscus

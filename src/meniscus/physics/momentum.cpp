@@ -11,10 +11,9 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
   for (std::size_t i = 0; i < owned; ++i) {
     const Vec<Dim> xi = store.position[i];
     const Vec<Dim> vi = store.velocity[i];
-    const double inv_rho2_i = 1.0 / (store.density[i] * store.density[i]);
-    const double p_term_i = store.pressure[i] * inv_rho2_i;
+    const double p_term_i = store.pressure_term[i];
     Mat<Dim> tau_term_i;
-    if constexpr (kViscous) tau_term_i = store.stress[i] * inv_rho2_i;
+    if constexpr (kViscous) tau_term_i = store.stress[i] * store.inv_density2[i];
     Vec<Dim> accel = Vec<Dim>::Zero();
     Vec<Dim> xsph = Vec<Dim>::Zero();
     for (const std::uint32_t j : cells.neighbours(i)) {
@@ -22,12 +21,11 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
       const double r = x_ij.norm();
       const Vec<Dim> grad_w = x_ij * kernel.derivative_over_r(r);
       const double m_j = store.mass[j];
-      const double inv_rho2_j = 1.0 / (store.density[j] * store.density[j]);
-      accel -= (m_j * (p_term_i + store.pressure[j] * inv_rho2_j)) * grad_w;
+      accel -= (m_j * (p_term_i + store.pressure_term[j])) * grad_w;
       if constexpr (kViscous) {
-        accel += m_j * ((tau_term_i + store.stress[j] * inv_rho2_j) * grad_w);
+        accel += m_j * ((tau_term_i + store.stress[j] * store.inv_density2[j]) * grad_w);
       }
-      xsph += (m_j / store.density[j] * kernel.value(r)) * (vi - store.velocity[j]);
+      xsph += (store.volume[j] * kernel.value(r)) * (vi - store.velocity[j]);
     }
     store.acceleration[i] = accel + store.body_force[i] / store.density[i];
     store.position_rate[i] = vi - epsilon * xsph;

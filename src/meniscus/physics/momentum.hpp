@@ -12,7 +12,8 @@
 namespace meniscus {
 
 // Writes store.acceleration and store.position_rate for the owned particles. Reads density,
-// pressure, velocity, stress (only when viscosity > 0) and body_force of all particles.
+// pressure_term, volume, inv_density2, velocity, stress (only when viscosity > 0) and
+// body_force of all particles.
 template <int Dim>
 void momentum_and_xsph(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                        const CubicSpline<Dim>& kernel, const SphParams& params);

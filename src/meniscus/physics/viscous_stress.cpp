@@ -13,8 +13,7 @@ void viscous_stress(ParticleStore<Dim>& store, const CellList<Dim>& cells,
     Mat<Dim> grad_v = Mat<Dim>::Zero();  // -(grad v)_ab accumulated as sum V_j v_ij,a dW_b
     for (const std::uint32_t j : cells.neighbours(i)) {
       const Vec<Dim> grad_w = kernel.gradient(xi - store.position[j]);
-      const double volume = store.mass[j] / store.density[j];
-      grad_v.noalias() += (volume * (vi - store.velocity[j])) * grad_w.transpose();
+      grad_v.noalias() += (store.volume[j] * (vi - store.velocity[j])) * grad_w.transpose();
     }
     const double divergence = -grad_v.trace();
     store.stress[i] = -viscosity * (grad_v + grad_v.transpose()) -

@@ -8,7 +8,7 @@
 
 namespace meniscus {
 
-// Writes store.stress for the owned particles. Needs the current densities of all particles.
+// Writes store.stress for the owned particles. Reads volume (m / rho) of all particles.
 template <int Dim>
 void viscous_stress(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                     const CubicSpline<Dim>& kernel, double viscosity);

@@ -55,9 +55,14 @@ void Simulation<Dim>::evaluate() {
   summation_density(store_, cells_, kernel_, density_next_);  // Eqs 1-2
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
-    store_.density[i] = density_next_[i];
-    store_.pressure[i] =
-        pressure_from_density(density_next_[i], params_.rest_density, params_.sound_speed);  // Eq 5
+    const double rho = density_next_[i];
+    const double p = pressure_from_density(rho, params_.rest_density, params_.sound_speed);  // Eq 5
+    store_.density[i] = rho;
+    store_.pressure[i] = p;
+    // Per-particle factors of the pair sums, computed once instead of once per pair.
+    store_.volume[i] = store_.mass[i] / rho;
+    store_.inv_density2[i] = 1.0 / (rho * rho);
+    store_.pressure_term[i] = p * store_.inv_density2[i];
   }
   // A domain decomposition exchanges density and pressure of ghosts here.
   if (params_.viscosity > 0.0) viscous_stress(store_, cells_, kernel_, params_.viscosity);  // Eq 6
