@@ -22,14 +22,6 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
-# The git revision goes into every summary.json and VTU header (provenance).
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE MENISCUS_GIT_REVISION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MENISCUS_GIT_REVISION)
-  set(MENISCUS_GIT_REVISION "unknown")
-endif()
-
 add_subdirectory(src)
 add_subdirectory(app)
 if(MENISCUS_BUILD_TESTS)

@@ -13,6 +13,7 @@ Commands register_commands(CLI::App& app) {
   Commands commands;
   register_run(app, commands);
   register_check(app, commands);
+  register_keys(app, commands);
   return commands;
 }
 

@@ -17,5 +17,6 @@ Commands register_commands(CLI::App& app);
 // One function per subcommand file.
 void register_run(CLI::App& app, Commands& commands);
 void register_check(CLI::App& app, Commands& commands);
+void register_keys(CLI::App& app, Commands& commands);
 
 }  // namespace meniscus

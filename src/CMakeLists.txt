@@ -9,7 +9,16 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MENISCUS_DEFAUL
 configure_file(meniscus/case/default_case.hpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/meniscus/case/default_case.hpp @ONLY)
 
-add_library(meniscus_lib STATIC ${MENISCUS_SOURCES})
+# The git revision goes into every summary.json and VTU header (provenance), refreshed each build.
+set(MENISCUS_REVISION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/git_revision.cpp)
+add_custom_target(meniscus_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${MENISCUS_REVISION_SOURCE}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${MENISCUS_REVISION_SOURCE}
+  COMMENT "Recording the git revision")
+
+add_library(meniscus_lib STATIC ${MENISCUS_SOURCES} ${MENISCUS_REVISION_SOURCE})
+add_dependencies(meniscus_lib meniscus_git_revision)
 target_include_directories(meniscus_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_features(meniscus_lib PUBLIC cxx_std_20)
 target_compile_options(meniscus_lib PRIVATE -Wall -Wextra)

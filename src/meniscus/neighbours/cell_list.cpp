@@ -42,6 +42,8 @@ void CellList<Dim>::bin(std::span<const V> positions, double radius) {
   const auto num_cells = static_cast<std::size_t>(cells);
 
   cell_of_.resize(n);
+  // Headroom, so that a body drifting or stretching a little does not reallocate every step.
+  if (cell_start_.capacity() < num_cells + 1) cell_start_.reserve((num_cells + 1) * 3 / 2);
   cell_start_.assign(num_cells + 1, 0);
   sorted_.resize(n);
 #pragma omp parallel for schedule(static)
@@ -124,6 +126,8 @@ void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, doubl
       for_each_candidate(positions, i, [&](std::uint32_t j) { rows.push_back(j); });
       row_count_[i] = static_cast<std::uint32_t>(rows.size() - start);
     }
+    // Headroom for the next builds (compression adds pairs), taken now rather than mid-row.
+    if (rows.capacity() < rows.size() + rows.size() / 8) rows.reserve(rows.size() + rows.size() / 4);
     // Pointers only once the buffer has stopped growing.
     const std::uint32_t* cursor = rows.data();
     for (std::size_t i = lo; i < hi; ++i) {

@@ -1,0 +1,205 @@
+// Cost of one full time step (predictor + corrector: two evaluations of density, pressure,
+// viscous stress, momentum and XSPH, plus the neighbour-list rebuild) and of the neighbour-list
+// build alone, for a square (2D) or cube (3D) block of water of about 1e3 to 1e6 particles.
+//
+// Reported per run: items_per_second = particle-steps per second of wall time, and the counters
+//   particles, threads, ns_per_particle_step, bytes_per_particle (Simulation::bytes() /
+//   particles) and neighbours_per_particle (mean neighbour-list row length).
+// Set-up (filling, constructing the Simulation, warm-up steps) is outside the timed loop, and
+// so is the return to the warm-up state every kStepsPerRestart steps.
+// scripts/benchmark.sh runs this program and turns its JSON output into docs/performance.md's
+// table.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "meniscus/case/case_reader.hpp"
+#include "meniscus/neighbours/cell_list.hpp"
+#include "meniscus/setup/fill.hpp"
+#include "meniscus/sim/simulation.hpp"
+
+namespace meniscus {
+namespace {
+
+constexpr double kSpacing = 2.5e-4;  // m, as in the paper's drops
+constexpr int kWarmUpSteps = 2;      // the first steps grow the neighbour buffers
+// The block evolves (it spreads under its random velocities and the free surface), and with
+// it the neighbour count; to time every configuration on the same state, the timed loop goes
+// back to the state after the warm-up every this many steps, untimed.
+constexpr int kStepsPerRestart = 20;
+constexpr double kVelocityAmplitude = 0.05;  // m/s per component: well below c = 20 m/s
+constexpr std::uint64_t kSeed = 20240611;
+
+const std::vector<std::int64_t> kNominalCounts = {1'000, 10'000, 100'000, 1'000'000};
+
+// Particles per side of a block holding about `n` particles.
+template <int Dim>
+int side_for(std::int64_t n) {
+  return static_cast<int>(std::lround(std::pow(static_cast<double>(n), 1.0 / Dim)));
+}
+
+// A block of water `side` spacings wide, h = dx, no surface tension; the lattice fill puts
+// exactly side^Dim particles in it (see fill.hpp).
+template <int Dim>
+Case block_case(int side) {
+  const double size = side * kSpacing;
+  const std::string centre = Dim == 2 ? "[0.0, 0.0]" : "[0.0, 0.0, 0.0]";
+  const std::string extent = Dim == 2 ? fmt::format("[{0:.17g}, {0:.17g}]", size)
+                                      : fmt::format("[{0:.17g}, {0:.17g}, {0:.17g}]", size);
+  const std::string toml = fmt::format(R"(
+name = "bench_block_{dim}d"
+dimension = {dim}
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+sound_speed = 20.0
+surface_tension = 0.0
+[discretization]
+spacing = {dx:.17g}
+smoothing_ratio = 1.0
+xsph_epsilon = 0.5
+[time]
+end = 1.0
+[[body]]
+shape = "{shape}"
+center = {centre}
+size = {extent}
+[output]
+formats = []
+)",
+                                       fmt::arg("dim", Dim), fmt::arg("dx", kSpacing),
+                                       fmt::arg("shape", Dim == 2 ? "rectangle" : "box"),
+                                       fmt::arg("centre", centre), fmt::arg("extent", extent));
+  return read_case_text(toml, fmt::format("<step_benchmark {}d, side {}>", Dim, side));
+}
+
+// The filled block with a random velocity field (fixed seed), so that the velocity
+// differences in the viscous and XSPH pair sums are not all zero.
+template <int Dim>
+ParticleStore<Dim> stirred_block(const Case& c) {
+  ParticleStore<Dim> store = fill_bodies<Dim>(c);
+  std::mt19937_64 random(kSeed);
+  std::uniform_real_distribution<double> component(-kVelocityAmplitude, kVelocityAmplitude);
+  for (auto& v : store.velocity) {
+    for (int d = 0; d < Dim; ++d) v[d] = component(random);
+  }
+  return store;
+}
+
+template <int Dim>
+void set_neighbour_counters(benchmark::State& state, const CellList<Dim>& cells,
+                            std::size_t particles, int threads) {
+  const auto n = static_cast<double>(particles);
+  state.counters["particles"] = n;
+  state.counters["threads"] = threads;
+  state.counters["neighbours_per_particle"] = static_cast<double>(cells.total_pairs()) / n;
+  // A rate, inverted: wall seconds per (particles * iterations * 1e-9), i.e. ns per particle.
+  state.counters["ns_per_particle_step"] = benchmark::Counter(
+      n * static_cast<double>(state.iterations()) * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetItemsProcessed(static_cast<std::int64_t>(particles) * state.iterations());
+}
+
+template <int Dim>
+void step_benchmark(benchmark::State& state) {
+  const int side = side_for<Dim>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  omp_set_num_threads(threads);
+  const Case c = block_case<Dim>(side);
+  Simulation<Dim> sim(c, stirred_block<Dim>(c));
+  for (int k = 0; k < kWarmUpSteps; ++k) sim.step();
+  const ParticleStore<Dim> start = sim.particles();
+
+  int steps_since_restart = 0;
+  for (auto _ : state) {
+    if (steps_since_restart == kStepsPerRestart) {
+      state.PauseTiming();
+      sim.particles() = start;
+      sim.refresh();
+      steps_since_restart = 0;
+      state.ResumeTiming();
+    }
+    sim.step();
+    ++steps_since_restart;
+  }
+
+  const std::size_t particles = sim.particles().owned;
+  set_neighbour_counters(state, sim.cells(), particles, threads);
+  state.counters["bytes_per_particle"] =
+      static_cast<double>(sim.bytes()) / static_cast<double>(particles);
+}
+
+template <int Dim>
+void neighbour_build_benchmark(benchmark::State& state) {
+  const int side = side_for<Dim>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  omp_set_num_threads(threads);
+  const Case c = block_case<Dim>(side);
+  const ParticleStore<Dim> store = fill_bodies<Dim>(c);
+  // The radius Simulation builds with: kernel support plus skin.
+  const double radius =
+      CubicSpline<Dim>::kSupport * c.smoothing_length() * (1.0 + Simulation<Dim>::kSkin);
+  CellList<Dim> cells;
+  cells.build(store.position, store.owned, radius);  // warm-up: grows the row buffers
+
+  for (auto _ : state) {
+    cells.build(store.position, store.owned, radius);
+    benchmark::DoNotOptimize(cells.total_pairs());
+  }
+
+  set_neighbour_counters(state, cells, store.owned, threads);
+  state.counters["bytes_per_particle"] =
+      static_cast<double>(cells.bytes()) / static_cast<double>(store.owned);
+}
+
+// Timing settings chosen so that all configurations, three repetitions each, take a few
+// minutes on a 2-core machine: a fixed iteration count where one step takes a second or more.
+void configure(benchmark::internal::Benchmark* b, int dim, std::int64_t n, bool step) {
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+  if (step && n >= 1'000'000) {
+    b->Iterations(dim == 3 ? 3 : 5);
+  } else if (step && n >= 100'000) {
+    b->MinTime(dim == 3 ? 1.0 : 0.5);
+  } else {
+    b->MinTime(0.3);
+  }
+}
+
+template <int Dim>
+void register_all() {
+  for (const std::int64_t n : kNominalCounts) {
+    for (const std::int64_t threads : {1, 2}) {
+      auto* b = benchmark::RegisterBenchmark(fmt::format("step/{}d", Dim).c_str(),
+                                             step_benchmark<Dim>);
+      b->Args({n, threads})->ArgNames({"n", "threads"});
+      configure(b, Dim, n, true);
+    }
+  }
+  for (const std::int64_t n : kNominalCounts) {
+    auto* b = benchmark::RegisterBenchmark(fmt::format("neighbour_build/{}d", Dim).c_str(),
+                                           neighbour_build_benchmark<Dim>);
+    b->Args({n, 1})->ArgNames({"n", "threads"});
+    configure(b, Dim, n, false);
+  }
+}
+
+}  // namespace
+}  // namespace meniscus
+
+int main(int argc, char** argv) {
+  meniscus::register_all<2>();
+  meniscus::register_all<3>();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
