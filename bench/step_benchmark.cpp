@@ -4,12 +4,14 @@
 //
 // Reported per run: items_per_second = particle-steps per second of wall time, and the counters
 //   particles, threads, ns_per_particle_step, bytes_per_particle (Simulation::bytes() /
-//   particles) and neighbours_per_particle (mean neighbour-list row length).
+//   particles) and neighbours_per_particle (mean neighbour-list row length, averaged over the
+//   timed steps).
 // Set-up (filling, constructing the Simulation, warm-up steps) is outside the timed loop, and
 // so is the return to the warm-up state every kStepsPerRestart steps.
 // scripts/benchmark.sh runs this program and turns its JSON output into docs/performance.md's
 // table.
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <cmath>
@@ -18,8 +20,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/neighbours/cell_list.hpp"
@@ -94,17 +94,14 @@ ParticleStore<Dim> stirred_block(const Case& c) {
   return store;
 }
 
-template <int Dim>
-void set_neighbour_counters(benchmark::State& state, const CellList<Dim>& cells,
-                            std::size_t particles, int threads) {
+void set_rate_counters(benchmark::State& state, std::size_t particles, int threads) {
   const auto n = static_cast<double>(particles);
   state.counters["particles"] = n;
   state.counters["threads"] = threads;
-  state.counters["neighbours_per_particle"] = static_cast<double>(cells.total_pairs()) / n;
   // A rate, inverted: wall seconds per (particles * iterations * 1e-9), i.e. ns per particle.
-  state.counters["ns_per_particle_step"] = benchmark::Counter(
-      n * static_cast<double>(state.iterations()) * 1e-9,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_particle_step"] =
+      benchmark::Counter(n * static_cast<double>(state.iterations()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetItemsProcessed(static_cast<std::int64_t>(particles) * state.iterations());
 }
 
@@ -119,6 +116,7 @@ void step_benchmark(benchmark::State& state) {
   const ParticleStore<Dim> start = sim.particles();
 
   int steps_since_restart = 0;
+  double pairs = 0.0;  // summed over the timed steps
   for (auto _ : state) {
     if (steps_since_restart == kStepsPerRestart) {
       state.PauseTiming();
@@ -129,10 +127,13 @@ void step_benchmark(benchmark::State& state) {
     }
     sim.step();
     ++steps_since_restart;
+    pairs += static_cast<double>(sim.cells().total_pairs());
   }
 
   const std::size_t particles = sim.particles().owned;
-  set_neighbour_counters(state, sim.cells(), particles, threads);
+  set_rate_counters(state, particles, threads);
+  state.counters["neighbours_per_particle"] =
+      pairs / static_cast<double>(state.iterations()) / static_cast<double>(particles);
   state.counters["bytes_per_particle"] =
       static_cast<double>(sim.bytes()) / static_cast<double>(particles);
 }
@@ -155,7 +156,9 @@ void neighbour_build_benchmark(benchmark::State& state) {
     benchmark::DoNotOptimize(cells.total_pairs());
   }
 
-  set_neighbour_counters(state, cells, store.owned, threads);
+  set_rate_counters(state, store.owned, threads);
+  state.counters["neighbours_per_particle"] =
+      static_cast<double>(cells.total_pairs()) / static_cast<double>(store.owned);
   state.counters["bytes_per_particle"] =
       static_cast<double>(cells.bytes()) / static_cast<double>(store.owned);
 }
@@ -177,8 +180,8 @@ template <int Dim>
 void register_all() {
   for (const std::int64_t n : kNominalCounts) {
     for (const std::int64_t threads : {1, 2}) {
-      auto* b = benchmark::RegisterBenchmark(fmt::format("step/{}d", Dim).c_str(),
-                                             step_benchmark<Dim>);
+      auto* b =
+          benchmark::RegisterBenchmark(fmt::format("step/{}d", Dim).c_str(), step_benchmark<Dim>);
       b->Args({n, threads})->ArgNames({"n", "threads"});
       configure(b, Dim, n, true);
     }

@@ -54,13 +54,17 @@ void expect_linear_momentum_conserved() {
   drift[1] = -0.2;
   auto sim = make_drop<Dim>(c, Dim == 2 ? 10.0 : 5.0, 40.0, drift, 0.05);
   const auto start = sim.diagnostics();
+  std::vector<double> mass_by_id(sim.particles().size());
+  for (std::size_t i = 0; i < mass_by_id.size(); ++i) mass_by_id[sim.particles().id[i]] = sim.particles().mass[i];
   for (int k = 0; k < 1000; ++k) sim.step();
   const auto end = sim.diagnostics();
+  // Every particle keeps its mass exactly (reordering moves it, nothing changes it).
+  for (std::size_t i = 0; i < mass_by_id.size(); ++i) ASSERT_EQ(sim.particles().mass[i], mass_by_id[sim.particles().id[i]]);
   const double scale = start.mass * 0.3;
   const double error = (end.momentum - start.momentum).norm() / scale;
   std::printf("%dD momentum relative change over 1000 steps: %.2e\n", Dim, error);
   EXPECT_LT(error, 1e-13);
-  EXPECT_NEAR(end.mass, start.mass, 1e-15 * start.mass);  // per-particle masses never change; the sum order does
+  EXPECT_NEAR(end.mass, start.mass, 1e-14 * start.mass);  // the same masses summed in another order
 }
 
 TEST(Conservation, LinearMomentumToRoundOff2D) { expect_linear_momentum_conserved<2>(); }

@@ -44,6 +44,21 @@ class CubicSpline {
     return grad_norm_ * dwdq / (q * h_);
   }
 
+  // W and dW/dr / r together, sharing q and the branch (pair loops that need both).
+  struct ValueAndDerivative {
+    double value;
+    double derivative_over_r;
+  };
+  ValueAndDerivative value_and_derivative_over_r(double r) const {
+    const double q = r * inv_h_;
+    if (q >= 2.0) return {0.0, 0.0};
+    if (q < 1.0) {
+      return {norm_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q), grad_norm_ * inv_h_ * (-3.0 + 2.25 * q)};
+    }
+    const double t = 2.0 - q;
+    return {norm_ * 0.25 * t * t * t, grad_norm_ * (-0.75 * t * t) / (q * h_)};
+  }
+
   // grad_i W(x_i - x_j): x_ij = x_i - x_j.
   Vec<Dim> gradient(const Vec<Dim>& x_ij) const {
     const double r = x_ij.norm();

@@ -19,13 +19,14 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
     for (const std::uint32_t j : cells.neighbours(i)) {
       const Vec<Dim> x_ij = xi - store.position[j];
       const double r = x_ij.norm();
-      const Vec<Dim> grad_w = x_ij * kernel.derivative_over_r(r);
+      const auto w = kernel.value_and_derivative_over_r(r);
+      const Vec<Dim> grad_w = x_ij * w.derivative_over_r;
       const double m_j = store.mass[j];
       accel -= (m_j * (p_term_i + store.pressure_term[j])) * grad_w;
       if constexpr (kViscous) {
         accel += m_j * ((tau_term_i + store.stress[j] * store.inv_density2[j]) * grad_w);
       }
-      xsph += (store.volume[j] * kernel.value(r)) * (vi - store.velocity[j]);
+      xsph += (store.volume[j] * w.value) * (vi - store.velocity[j]);
     }
     store.acceleration[i] = accel + store.body_force[i] / store.density[i];
     store.position_rate[i] = vi - epsilon * xsph;

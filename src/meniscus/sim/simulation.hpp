@@ -34,8 +34,11 @@ class NumericalError : public std::runtime_error {
 template <int Dim>
 class Simulation {
  public:
-  // Extra search radius, as a fraction of the kernel support, kept in the neighbour lists.
-  static constexpr double kSkin = 0.1;
+  // Extra search radius, as a fraction of the kernel support, kept in the neighbour lists. A
+  // particle moves v dt / 2 = 0.0125 h (v / (c / 10)) in the predictor half step, and the lists
+  // stay exact up to kSkin h: 0.04 covers speeds up to c / 3 without a rebuild. Every skin pair
+  // costs a full pair evaluation (a branch to skip them is slower), so it is kept small.
+  static constexpr double kSkin = 0.04;
 
   Simulation(const Case& c, ParticleStore<Dim> particles);
 
