@@ -67,6 +67,19 @@ void expect_linear_momentum_conserved() {
   EXPECT_NEAR(end.mass, start.mass, 1e-14 * start.mass);  // the same masses summed in another order
 }
 
+// A drop fired at c / 2: the predictor moves particles past the skin, the lists are rebuilt for
+// the predicted state, and the pair forces still cancel.
+TEST(Conservation, FastDropRebuildsListsAndKeepsMomentum) {
+  Case c = testing::water_case(2);
+  Vec<2> drift(10.0, -3.0);
+  auto sim = make_drop<2>(c, 8.0, 0.0, drift, 0.5);
+  const auto start = sim.diagnostics();
+  for (int k = 0; k < 50; ++k) sim.step();
+  const auto end = sim.diagnostics();
+  EXPECT_EQ(sim.skin_rebuilds(), 50);
+  EXPECT_LT((end.momentum - start.momentum).norm() / (start.mass * drift.norm()), 1e-14);
+}
+
 TEST(Conservation, LinearMomentumToRoundOff2D) { expect_linear_momentum_conserved<2>(); }
 TEST(Conservation, LinearMomentumToRoundOff3D) { expect_linear_momentum_conserved<3>(); }
 

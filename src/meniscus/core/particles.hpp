@@ -23,6 +23,12 @@ struct PermutationScratch {
   std::vector<std::uint8_t> flags;
   std::vector<std::int64_t> ids;
   std::vector<std::int32_t> labels;
+
+  std::size_t bytes() const {
+    return vectors.capacity() * sizeof(Vec<Dim>) + matrices.capacity() * sizeof(Mat<Dim>) +
+           scalars.capacity() * sizeof(double) + flags.capacity() + ids.capacity() * 8 +
+           labels.capacity() * 4;
+  }
 };
 
 template <int Dim>

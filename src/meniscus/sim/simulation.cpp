@@ -88,6 +88,7 @@ void Simulation<Dim>::step(double until) {
   const double allowed = 0.5 * kSkin * kernel_.support_radius();
   if (max_move2 > allowed * allowed) {
     cells_.build(store_.position, store_.owned, kernel_.support_radius() * (1.0 + kSkin));
+    ++skin_rebuilds_;
   }
   evaluate();
   correct_full_step(store_, dt);
@@ -132,7 +133,8 @@ Diagnostics<Dim> Simulation<Dim>::diagnostics() {
 
 template <int Dim>
 std::size_t Simulation<Dim>::bytes() const {
-  return store_.bytes() + cells_.bytes() + density_next_.capacity() * sizeof(double) +
+  return store_.bytes() + cells_.bytes() + permute_scratch_.bytes() +
+         density_next_.capacity() * sizeof(double) +
          order_.capacity() * sizeof(std::size_t);
 }
 

@@ -61,6 +61,9 @@ class Simulation {
 
   Diagnostics<Dim> diagnostics();
 
+  // Predictor steps that moved a particle farther than the skin allows and rebuilt the lists.
+  long skin_rebuilds() const { return skin_rebuilds_; }
+
   // Bytes held by particles and neighbour lists.
   std::size_t bytes() const;
 
@@ -82,6 +85,7 @@ class Simulation {
   double time_ = 0.0;
   double dt_ = 0.0;
   long steps_ = 0;
+  long skin_rebuilds_ = 0;
 };
 
 }  // namespace meniscus
