@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -177,11 +178,16 @@ TEST_F(Cli, RunWritesEveryOutput) {
   // diagnostics.csv: the columns, one row per step plus the initial state.
   const auto rows = lines_of(out / "diagnostics.csv");
   ASSERT_GE(rows.size(), 3u);
+  std::vector<std::string> header;
+  {
+    std::stringstream split(rows[0]);
+    for (std::string name; std::getline(split, name, ',');) header.push_back(name);
+  }
   for (const char* column : {"step", "time", "dt", "kinetic_energy", "mass", "volume", "surface_particles",
                              "centroid_x", "centroid_y", "moment_xx", "moment_yy", "extent_x", "extent_y",
                              "momentum_x", "momentum_y", "angular_momentum", "max_speed", "min_density",
                              "max_density"}) {
-    EXPECT_NE(("," + rows[0] + ",").find("," + std::string(column) + ","), std::string::npos) << column;
+    EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
   }
   const std::size_t columns = std::count(rows[0].begin(), rows[0].end(), ',');
   for (const auto& row : rows) EXPECT_EQ(std::count(row.begin(), row.end(), ','), columns);
