@@ -14,6 +14,7 @@ Commands register_commands(CLI::App& app) {
   register_run(app, commands);
   register_check(app, commands);
   register_keys(app, commands);
+  register_curvature(app, commands);
   return commands;
 }
 

@@ -18,5 +18,6 @@ Commands register_commands(CLI::App& app);
 void register_run(CLI::App& app, Commands& commands);
 void register_check(CLI::App& app, Commands& commands);
 void register_keys(CLI::App& app, Commands& commands);
+void register_curvature(CLI::App& app, Commands& commands);
 
 }  // namespace meniscus

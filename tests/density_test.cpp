@@ -15,19 +15,21 @@ struct DensityResult {
 };
 
 template <int Dim>
-DensityResult<Dim> measure(double radius_in_dx, int shepard_iterations) {
+DensityResult<Dim> measure(double radius_in_dx, int shepard_iterations, ShepardScheme scheme) {
   const double dx = 1e-3, rho0 = 1000.0;
   auto store = testing::lattice_drop<Dim>(dx, radius_in_dx, rho0);
   const CubicSpline<Dim> kernel(dx);
   CellList<Dim> cells;
   cells.build(store.position, store.owned, kernel.support_radius());
   std::vector<double> out(store.size());
+  DensityWorkspace work;
+  const ShepardControl control{scheme};
   DensityResult<Dim> r;
   // Plain summation everywhere first.
   std::vector<std::uint8_t> flags = store.surface;
   std::size_t surface_count = 0;
   std::fill(store.surface.begin(), store.surface.end(), 0);
-  summation_density(store, cells, kernel, out);
+  summation_density(store, cells, kernel, out, work, control);
   for (std::size_t i = 0; i < store.size(); ++i) {
     const double rim = radius_in_dx - store.position[i].norm() / dx;
     if (rim > 2.0) r.interior_max_error = std::max(r.interior_max_error, std::abs(out[i] / rho0 - 1));
@@ -40,7 +42,7 @@ DensityResult<Dim> measure(double radius_in_dx, int shepard_iterations) {
   // Shepard on the flagged outer layer, iterated: each evaluation uses the previous densities.
   store.surface = flags;
   for (int it = 0; it < shepard_iterations; ++it) {
-    summation_density(store, cells, kernel, out);
+    summation_density(store, cells, kernel, out, work, control);
     store.density = out;
   }
   for (std::size_t i = 0; i < store.size(); ++i) {
@@ -53,14 +55,21 @@ DensityResult<Dim> measure(double radius_in_dx, int shepard_iterations) {
 
 template <int Dim>
 void expect_density_properties(double radius_in_dx) {
-  for (const int iterations : {1, 20}) {
-    const auto r = measure<Dim>(radius_in_dx, iterations);
+  struct Run {
+    ShepardScheme scheme;
+    int evaluations;
+    const char* name;
+  };
+  for (const Run run : {Run{ShepardScheme::kLagged, 1, "lagged, 1 evaluation"},
+                        Run{ShepardScheme::kLagged, 20, "lagged, 20 evaluations"},
+                        Run{ShepardScheme::kConverged, 1, "converged"}}) {
+    const auto r = measure<Dim>(radius_in_dx, run.evaluations, run.scheme);
     EXPECT_LT(r.interior_max_error, 1e-3);
-    EXPECT_GT(r.surface_shepard_min, 0.98) << iterations << " iterations";
-    EXPECT_LT(r.surface_shepard_max, 1.02) << iterations << " iterations";
+    EXPECT_GT(r.surface_shepard_min, 0.98) << run.name;
+    EXPECT_LT(r.surface_shepard_max, 1.02) << run.name;
     EXPECT_LT(r.surface_plain_mean, 0.85);  // plain summation is far lower on the rim
-    std::printf("%dD interior error %.2e, surface Shepard [%.4f, %.4f] after %d, plain mean %.3f\n", Dim,
-                r.interior_max_error, r.surface_shepard_min, r.surface_shepard_max, iterations,
+    std::printf("%dD interior error %.2e, surface Shepard [%.4f, %.4f] (%s), plain mean %.3f\n", Dim,
+                r.interior_max_error, r.surface_shepard_min, r.surface_shepard_max, run.name,
                 r.surface_plain_mean);
   }
 }

@@ -18,6 +18,7 @@ inline Case water_case(int dimension, double dx = 2.5e-4) {
   c.discretization.smoothing_ratio = 1.0;
   c.discretization.xsph_epsilon = 0.5;
   c.time.end = 1.0;
+  c.surface.model = "none";  // the engine alone; tests of the surface treatment switch it on
   return c;
 }
 

@@ -37,6 +37,15 @@ struct DiscretizationParams {
   friend bool operator==(const DiscretizationParams&, const DiscretizationParams&) = default;
 };
 
+// Free-surface detection and interface reconstruction (paper sections 2.1-2.2).
+struct SurfaceCaseParams {
+  std::string model = "zhang2010";     // zhang2010 | none (no detection, plain summation)
+  std::string shepard = "converged";   // converged | lagged reading of Eq 2
+  double detection_radius = 1.0;       // r / h of the coverage circle (2D) or sphere (3D)
+  std::string reconstruction = "paper";  // paper | high_order
+  friend bool operator==(const SurfaceCaseParams&, const SurfaceCaseParams&) = default;
+};
+
 struct TimeParams {
   double end = 0.0;                    // simulated seconds
   double cfl = 0.25;                   // dt <= cfl h / c
@@ -74,6 +83,7 @@ struct Case {
   int dimension = 2;
   FluidParams fluid;
   DiscretizationParams discretization;
+  SurfaceCaseParams surface;
   TimeParams time;
   std::vector<BodySpec> bodies;
   OutputParams output;

@@ -134,6 +134,48 @@ std::vector<KeySpec> build_schema() {
          return static_cast<std::int64_t>(c.discretization.reorder_every);
        }});
 
+  // ---- [surface]
+  add({.path = "surface.model",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("zhang2010"),
+       .choices = {"zhang2010", "none"},
+       .description = "free-surface treatment: zhang2010 (detection every evaluation, Shepard "
+                      "density on the surface (Eq 2), interface reconstruction) or none (plain "
+                      "summation density everywhere)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.model = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.model; }});
+  add({.path = "surface.shepard",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("converged"),
+       .choices = {"converged", "lagged"},
+       .description = "reading of Eq 2: converged (its fixed point at the current positions) or "
+                      "lagged (one sweep with the previous densities; unstable, see density.hpp)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.shepard = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.shepard; }});
+  add({.path = "surface.detection_radius",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 1.0,
+       .lower = above(0.7071067811865476),
+       .upper = at_most(1.0),
+       .description = "radius of the coverage circle (2D) / sphere (3D) as a ratio to h; above "
+                      "1/sqrt(2) or a lattice's second row counts as surface",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.surface.detection_radius = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.detection_radius; }});
+  add({.path = "surface.reconstruction",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("paper"),
+       .choices = {"paper", "high_order"},
+       .description = "interface fit: paper (3-point Lagrange in 2D, quadratic MLS in 3D) or "
+                      "high_order (see docs/validation.md)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.surface.reconstruction = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.reconstruction; }});
+
   // ---- [time]
   add({.path = "time.end",
        .type = T::kFloat,
@@ -356,8 +398,8 @@ const KeySpec* find_key_spec(std::string_view path) {
 }
 
 const std::vector<std::string>& case_tables() {
-  static const std::vector<std::string> tables = {"fluid", "discretization", "time", "body",
-                                                  "output"};
+  static const std::vector<std::string> tables = {"fluid", "discretization", "surface", "time",
+                                                  "body", "output"};
   return tables;
 }
 

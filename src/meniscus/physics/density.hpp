@@ -2,9 +2,16 @@
 // Density by summation.
 //   Eq (1)  rho_i = sum_j m_j W_ij                                (interior particles)
 //   Eq (2)  rho_i = sum_j m_j W_ij / sum_j (m_j / rho_j) W_ij      (surface particles)
-// The sums include j = i. In Eq (2) rho_j are the densities of the previous evaluation (the
-// `density` field on entry): they are the only ones known for every neighbour when the sum is
-// taken, and on a lattice at rest they make the surface density exactly rho0.
+// The sums include j = i. Eq (2) is implicit: rho_j of surface neighbours are themselves given
+// by Eq (2). Two readings are offered:
+//   kConverged  the fixed point of Eq (2) at the current positions, by Jacobi iteration warm-
+//               started from the previous densities (interior rho_j from Eq 1). The density is
+//               then a function of the positions alone, as Eq (1) is.
+//   kLagged     one sweep with rho_j from the previous evaluation. Cheaper, but it gives the
+//               surface density a memory: the pressure answers compression late, which pumps
+//               energy into the surface (measured: a lattice ball at rest reaches 24 m/s within
+//               1000 steps; the converged form stays at the scheme's usual energy error).
+#include <cstdint>
 #include <vector>
 
 #include "meniscus/core/particles.hpp"
@@ -13,10 +20,28 @@
 
 namespace meniscus {
 
+enum class ShepardScheme { kConverged, kLagged };
+
+// Scratch reused between calls (no allocation in the time loop).
+struct DensityWorkspace {
+  std::vector<double> plain;        // Eq (1) for every owned particle
+  std::vector<double> iterate;      // current surface densities during the fixed point
+  std::vector<std::uint32_t> surface_indices;
+  int last_iterations = 0;          // sweeps the last fixed point took
+  double last_change = 0.0;         // its final max relative change
+};
+
+struct ShepardControl {
+  ShepardScheme scheme = ShepardScheme::kConverged;
+  double tolerance = 1e-10;  // max relative change of a sweep that ends the fixed point
+  int max_iterations = 200;
+};
+
 // Writes the new density of each owned particle into `out` (size >= owned); `store.density` is
-// read, not written, so the caller swaps when every particle is done.
+// read (the previous densities), not written, so the caller swaps when every particle is done.
 template <int Dim>
 void summation_density(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                       const CubicSpline<Dim>& kernel, std::vector<double>& out);
+                       const CubicSpline<Dim>& kernel, std::vector<double>& out,
+                       DensityWorkspace& work, const ShepardControl& control = {});
 
 }  // namespace meniscus

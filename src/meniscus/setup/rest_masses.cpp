@@ -19,9 +19,10 @@ RestMassesResult set_rest_masses(ParticleStore<Dim>& store, double smoothing_len
   const std::vector<std::uint8_t> flags = store.surface;
   std::fill(store.surface.begin(), store.surface.end(), 0);
   std::vector<double> rho(store.size());
+  DensityWorkspace work;
   RestMassesResult result;
   for (result.iterations = 1; result.iterations <= max_iterations; ++result.iterations) {
-    summation_density(store, cells, kernel, rho);
+    summation_density(store, cells, kernel, rho, work);
     double worst = 0.0;
     for (std::size_t i = 0; i < store.owned; ++i)
       worst = std::max(worst, std::abs(rho[i] / rest_density - 1.0));

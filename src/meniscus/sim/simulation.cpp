@@ -24,6 +24,13 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
       dt_(limits_.dt()) {
   density_next_.resize(store_.size());
   order_.reserve(store_.size());
+  shepard_.scheme = c.surface.shepard == "lagged" ? ShepardScheme::kLagged : ShepardScheme::kConverged;
+  if (c.surface.model == "zhang2010") {
+    surface_.emplace(SurfaceParams{c.surface.detection_radius,
+                                   c.surface.reconstruction == "high_order" ? Reconstruction::kHighOrder
+                                                                            : Reconstruction::kPaper,
+                                   c.smoothing_length()});
+  }
   refresh();
 }
 
@@ -35,8 +42,15 @@ void Simulation<Dim>::refresh() {
 }
 
 template <int Dim>
+double Simulation<Dim>::list_radius() const {
+  double reach = kernel_.support_radius();
+  if (surface_) reach = std::max(reach, surface_search_radius<Dim>(surface_->params()));
+  return reach * (1.0 + kSkin);
+}
+
+template <int Dim>
 void Simulation<Dim>::rebuild_neighbours() {
-  const double radius = kernel_.support_radius() * (1.0 + kSkin);
+  const double radius = list_radius();
   cells_.build(store_.position, store_.owned, radius);
   if (reorder_every_ > 0 && steps_ % reorder_every_ == 0) {
     // Reorder owned particles by cell so that neighbours sit close in memory; ghosts stay last.
@@ -52,7 +66,8 @@ void Simulation<Dim>::rebuild_neighbours() {
 template <int Dim>
 void Simulation<Dim>::evaluate() {
   const std::size_t owned = store_.owned;
-  summation_density(store_, cells_, kernel_, density_next_);  // Eqs 1-2
+  if (surface_) surface_->detect(store_, cells_);
+  summation_density(store_, cells_, kernel_, density_next_, density_work_, shepard_);  // Eqs 1-2
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
     const double rho = density_next_[i];
@@ -65,6 +80,7 @@ void Simulation<Dim>::evaluate() {
     store_.pressure_term[i] = p * store_.inv_density2[i];
   }
   // A domain decomposition exchanges density and pressure of ghosts here.
+  if (surface_) surface_->reconstruct(store_, cells_);
   if (params_.viscosity > 0.0) viscous_stress(store_, cells_, kernel_, params_.viscosity);  // Eq 6
   momentum_and_xsph(store_, cells_, kernel_, params_);  // Eqs 3-4
 }
@@ -85,9 +101,9 @@ void Simulation<Dim>::step(double until) {
   for (std::size_t i = 0; i < owned; ++i) {
     max_move2 = std::max(max_move2, (store_.position[i] - store_.position0[i]).squaredNorm());
   }
-  const double allowed = 0.5 * kSkin * kernel_.support_radius();
+  const double allowed = 0.5 * (list_radius() - list_radius() / (1.0 + kSkin));
   if (max_move2 > allowed * allowed) {
-    cells_.build(store_.position, store_.owned, kernel_.support_radius() * (1.0 + kSkin));
+    cells_.build(store_.position, store_.owned, list_radius());
     ++skin_rebuilds_;
   }
   evaluate();

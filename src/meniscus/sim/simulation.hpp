@@ -3,15 +3,20 @@
 // advanced by the predictor-corrector. Owns no output: the run driver decides what to write.
 //
 // Each evaluation of the right-hand side, in order:
-//   1. density by summation, Shepard-normalised on surface particles (Eqs 1-2);
-//   2. pressure from the equation of state (Eq 5);
-//   3. viscous stress tensor (Eq 6);
-//   4. body force per unit volume (surface tension arrives here; zero until then);
-//   5. momentum and XSPH position rate (Eqs 3-4).
+//   1. free-surface detection (section 2.1.1 / 2.2.1), with [surface] model = "zhang2010";
+//   2. density by summation, Shepard-normalised on surface particles (Eqs 1-2);
+//   3. pressure from the equation of state (Eq 5);
+//   4. interface reconstruction: outward normal and curvature of surface particles;
+//   5. viscous stress tensor (Eq 6);
+//   6. body force per unit volume (surface tension arrives here; zero until then);
+//   7. momentum and XSPH position rate (Eqs 3-4).
+// Detection runs at every evaluation, the predicted state's included, because the surface
+// flags decide the density of Eq 2 there.
 // Neighbour lists are rebuilt once per step with a skin, so that they stay exact for the
 // predicted state as long as no particle moves more than half the skin (checked each step).
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -20,8 +25,10 @@
 #include "meniscus/integration/time_step.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"
 #include "meniscus/neighbours/cell_list.hpp"
+#include "meniscus/physics/density.hpp"
 #include "meniscus/physics/fluid_params.hpp"
 #include "meniscus/sim/diagnostics.hpp"
+#include "meniscus/surface/free_surface.hpp"
 
 namespace meniscus {
 
@@ -52,6 +59,9 @@ class Simulation {
   const SphParams& params() const { return params_; }
   const CubicSpline<Dim>& kernel() const { return kernel_; }
   const CellList<Dim>& cells() const { return cells_; }
+  // The free-surface treatment, or nullptr with [surface] model = "none".
+  const FreeSurface<Dim>* surface() const { return surface_ ? &*surface_ : nullptr; }
+  const DensityWorkspace& density_workspace() const { return density_work_; }
 
   const ParticleStore<Dim>& particles() const { return store_; }
   // Mutable access for tests and set-up (surface flags, velocities); call refresh() after.
@@ -71,6 +81,7 @@ class Simulation {
   void rebuild_neighbours();
   void evaluate();
   void check_finite(const char* stage) const;
+  double list_radius() const;
 
   SphParams params_;
   TimeStepLimits limits_;
@@ -80,6 +91,9 @@ class Simulation {
   PermutationScratch<Dim> permute_scratch_;
   DiagnosticsCalculator<Dim> diagnostics_;
   std::vector<double> density_next_;
+  DensityWorkspace density_work_;
+  ShepardControl shepard_;
+  std::optional<FreeSurface<Dim>> surface_;
   std::vector<std::size_t> order_;
   int reorder_every_ = 0;
   double time_ = 0.0;

@@ -1,0 +1,182 @@
+// FreeSurface<3>: Haque-Dilts sphere coverage (sphere_coverage.hpp) and the MLS interface fit
+// (interface_fit_3d.hpp), Zhang (2010) sections 2.2.1-2.2.3.
+//
+// Neighbour lists: detect() needs radius >= 2r (it throws std::invalid_argument otherwise).
+// reconstruct() needs the neighbours within 2h (for O') and the surface neighbours within the
+// MLS reach (3h for kPaper, 4h for kHighOrder, twice that for the wide fallback). When the lists
+// given are shorter than that, as a simulation's are (lists to 3h for every particle would
+// triple the cost of every pair loop), it adds the far surface neighbours from a list of its own
+// over the surface particles only. Recommended detection radius r = 1.1 h
+// (tests/surface_3d_test.cpp).
+#include <omp.h>
+
+#include <algorithm>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "meniscus/surface/free_surface.hpp"
+#include "meniscus/surface/interface_fit_3d.hpp"
+#include "meniscus/surface/sphere_coverage.hpp"
+
+namespace meniscus {
+
+// Geodesic grid of the coverage pre-filter: 162 directions, delta = 10.8 degrees. Measured in
+// tests/surface_3d_test.cpp: it proves nearly every interior particle covered for r >= h on
+// lattices and shells, 4-10x cheaper than the exact test; finer grids cost more than they save.
+constexpr int kCertificateFrequency = 4;
+
+template <>
+struct SurfaceWorkspace<3> {
+  CoverageCertificate certificate = CoverageCertificate::geodesic(kCertificateFrequency);
+  std::vector<SphereCoverageScratch> coverage;  // per thread
+  std::vector<InterfaceFitScratch> fit;         // per thread
+  std::vector<Vec<3>> detection_normal;         // coverage directions, read while normals change
+  std::vector<FitStatus> status;
+  // Surface-only neighbour list, for fits that reach beyond the lists they are given.
+  CellList<3> surface_cells;
+  std::vector<Vec<3>> surface_position;        // owned surface particles first, then ghosts
+  std::vector<std::uint32_t> surface_index;    // their indices in the store
+  std::vector<std::uint32_t> surface_slot;     // store index -> slot in surface_position
+  std::vector<std::vector<std::uint32_t>> merged;  // per thread: a row plus far surface neighbours
+};
+
+namespace {
+
+std::size_t longest_row(const CellList<3>& cells, std::size_t owned) {
+  std::size_t longest = 0;
+  for (std::size_t i = 0; i < owned; ++i) longest = std::max(longest, cells.neighbours(i).size());
+  return longest;
+}
+
+void require_radius(const CellList<3>& cells, double needed, const char* what) {
+  // The lists hold neighbours closer than cells.radius(); `needed` must not exceed it.
+  if (cells.radius() < needed * (1.0 - 1e-12)) {
+    throw std::invalid_argument(std::string("free surface (3D): ") + what +
+                                " needs neighbour lists of radius " + std::to_string(needed) +
+                                ", built with " + std::to_string(cells.radius()));
+  }
+}
+
+}  // namespace
+
+template <>
+FreeSurface<3>::FreeSurface(const SurfaceParams& params)
+    : params_(params), work_(std::make_unique<SurfaceWorkspace<3>>()) {
+  if (!(params.smoothing_length > 0.0)) {
+    throw std::invalid_argument("free surface (3D): smoothing_length must be > 0");
+  }
+  if (!(params.detection_radius > 0.0)) {
+    throw std::invalid_argument("free surface (3D): detection_radius must be > 0");
+  }
+}
+
+template <>
+FreeSurface<3>::~FreeSurface() = default;
+template <>
+FreeSurface<3>::FreeSurface(FreeSurface&&) noexcept = default;
+template <>
+FreeSurface<3>& FreeSurface<3>::operator=(FreeSurface&&) noexcept = default;
+
+template <>
+void FreeSurface<3>::detect(ParticleStore<3>& store, const CellList<3>& cells) {
+  const double r = params_.detection_radius * params_.smoothing_length;
+  require_radius(cells, 2.0 * r, "detection");
+  const std::size_t owned = store.owned;
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (work_->coverage.size() < threads) work_->coverage.resize(threads);
+  const std::size_t longest = longest_row(cells, owned);
+  for (auto& s : work_->coverage) s.reserve(longest);
+  const std::span<const Vec<3>> positions(store.position);
+  // Each particle's result depends on its own neighbour row only: any schedule gives the same.
+#pragma omp parallel for schedule(dynamic, 32)
+  for (std::size_t i = 0; i < owned; ++i) {
+    SphereCoverageScratch& s = work_->coverage[static_cast<std::size_t>(omp_get_thread_num())];
+    const CoverageResult c =
+        sphere_coverage(positions[i], cells.neighbours(i), positions, r, s, &work_->certificate);
+    store.surface[i] = c.uncovered ? 1 : 0;
+    store.normal[i] = c.uncovered ? c.outward : Vec<3>::Zero();
+  }
+}
+
+template <>
+void FreeSurface<3>::reconstruct(ParticleStore<3>& store, const CellList<3>& cells) {
+  const double h = params_.smoothing_length;
+  FitParams fp = fit_params(params_.reconstruction, h);
+  require_radius(cells, 2.0 * h, "reconstruction (local frame)");
+  const double needed = reconstruction_radius(params_.reconstruction, h);
+  const bool extend = cells.radius() < needed * (1.0 - 1e-12);
+  const std::size_t owned = store.owned;
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (work_->fit.size() < threads) work_->fit.resize(threads);
+  if (work_->merged.size() < threads) work_->merged.resize(threads);
+  std::size_t longest = longest_row(cells, owned);
+  if (extend) {
+    // The wider-stencil fallback reaches up to twice the nominal support.
+    fp.wide_support = 2.0 * fp.support;
+    SurfaceWorkspace<3>& w = *work_;
+    w.surface_position.clear();
+    w.surface_index.clear();
+    w.surface_slot.assign(store.size(), 0);
+    std::size_t owned_surface = 0;
+    for (const bool ghosts : {false, true}) {
+      for (std::size_t i = ghosts ? owned : 0; i < (ghosts ? store.size() : owned); ++i) {
+        if (!store.surface[i]) continue;
+        w.surface_slot[i] = static_cast<std::uint32_t>(w.surface_position.size());
+        w.surface_position.push_back(store.position[i]);
+        w.surface_index.push_back(static_cast<std::uint32_t>(i));
+      }
+      if (!ghosts) owned_surface = w.surface_position.size();
+    }
+    w.surface_cells.build(w.surface_position, owned_surface, fp.wide_support);
+    std::size_t longest_far = 0;
+    for (std::size_t k = 0; k < owned_surface; ++k) {
+      longest_far = std::max(longest_far, w.surface_cells.neighbours(k).size());
+    }
+    longest += longest_far;
+    for (auto& m : w.merged) m.reserve(longest);
+  } else {
+    fp.wide_support = std::min(cells.radius(), 2.0 * fp.support);
+  }
+  for (auto& s : work_->fit) s.reserve(longest);
+  // Neighbours read the coverage directions while this loop overwrites store.normal.
+  work_->detection_normal.assign(store.normal.begin(), store.normal.end());
+  work_->status.resize(owned);
+  const std::span<const Vec<3>> positions(store.position);
+  const std::span<const std::uint8_t> surface(store.surface);
+  const std::span<const Vec<3>> detected(work_->detection_normal);
+  const double list_radius2 = cells.radius() * cells.radius();
+#pragma omp parallel for schedule(dynamic, 16)
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store.surface[i]) {
+      store.normal[i] = Vec<3>::Zero();
+      store.curvature[i] = 0.0;
+      work_->status[i] = FitStatus::kOk;
+      continue;
+    }
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    InterfaceFitScratch& s = work_->fit[thread];
+    std::span<const std::uint32_t> row = cells.neighbours(i);
+    if (extend) {
+      // The row, then the surface neighbours it does not reach (in the surface list's order).
+      std::vector<std::uint32_t>& merged = work_->merged[thread];
+      merged.assign(row.begin(), row.end());
+      for (const std::uint32_t k : work_->surface_cells.neighbours(work_->surface_slot[i])) {
+        const std::uint32_t j = work_->surface_index[k];
+        if ((positions[j] - positions[i]).squaredNorm() >= list_radius2) merged.push_back(j);
+      }
+      row = merged;
+    }
+    const InterfaceFit f = fit_interface_3d(i, positions, surface, detected, row, fp, s);
+    store.normal[i] = f.normal;
+    store.curvature[i] = f.curvature;
+    work_->status[i] = f.status;
+  }
+}
+
+template <>
+const std::vector<FitStatus>& FreeSurface<3>::fit_status() const {
+  return work_->status;
+}
+
+}  // namespace meniscus

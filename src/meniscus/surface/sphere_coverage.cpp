@@ -1,0 +1,228 @@
+#include "meniscus/surface/sphere_coverage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace meniscus {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// A cap is inside a larger one when the angle between axes plus its radius does not exceed the
+// larger radius; tested as u_j . u_k >= cos(a_j - a_k) - kContainSlack.
+constexpr double kContainSlack = 1e-12;
+
+// Unit vectors e1, e2 with e1 x e2 = u, from the world axis least parallel to u.
+void rim_basis(const Vec<3>& u, Vec<3>& e1, Vec<3>& e2) {
+  int k = 0;
+  if (std::abs(u[1]) < std::abs(u[k])) k = 1;
+  if (std::abs(u[2]) < std::abs(u[k])) k = 2;
+  const Vec<3> axis = Vec<3>::Unit(k);
+  e1 = axis.cross(u).normalized();
+  e2 = u.cross(e1);
+}
+
+// oint over phi in [p0, p1] of v x dv on rim (u, cos a, sin a), with dv/dphi; the vector area of
+// the uncovered set gains minus half of it (the set lies outside the cap, so its boundary runs
+// with phi decreasing).
+Vec<3> rim_moment(const SphereCap& c, double p0, double p1) {
+  const double cs = c.cos_a * c.sin_a;
+  return -cs * ((std::sin(p1) - std::sin(p0)) * c.e1 + (std::cos(p0) - std::cos(p1)) * c.e2) +
+         (c.sin_a * c.sin_a * (p1 - p0)) * c.axis;
+}
+
+}  // namespace
+
+CoverageCertificate CoverageCertificate::geodesic(int frequency) {
+  const double g = 0.5 * (1.0 + std::sqrt(5.0));
+  const Vec<3> ico[12] = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0},
+                          {0, -1, g}, {0, 1, g}, {0, -1, -g}, {0, 1, -g},
+                          {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+  const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                            {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  CoverageCertificate c;
+  const int f = std::max(frequency, 1);
+  double largest = 0.0;
+  for (const auto& face : faces) {
+    const Vec<3> a = ico[face[0]].normalized(), b = ico[face[1]].normalized(),
+                 cc = ico[face[2]].normalized();
+    auto point = [&](int i, int j) {
+      return Vec<3>((i * a + j * b + (f - i - j) * cc).normalized());
+    };
+    auto circumradius = [](const Vec<3>& p, const Vec<3>& q, const Vec<3>& r) {
+      const Vec<3> n = (q - p).cross(r - p).normalized();  // equidistant from p, q, r
+      return std::acos(std::min(1.0, std::abs(n.dot(p))));
+    };
+    for (int i = 0; i <= f; ++i) {
+      for (int j = 0; i + j <= f; ++j) {
+        const Vec<3> p = point(i, j);
+        bool seen = false;  // vertices on shared edges come from several faces
+        for (const Vec<3>& q : c.directions) seen = seen || (q - p).squaredNorm() < 1e-20;
+        if (!seen) c.directions.push_back(p);
+        if (i + j < f)
+          largest = std::max(largest, circumradius(p, point(i + 1, j), point(i, j + 1)));
+        if (i + j < f - 1) {
+          largest = std::max(largest,
+                             circumradius(point(i + 1, j), point(i + 1, j + 1), point(i, j + 1)));
+        }
+      }
+    }
+  }
+  // Every point of a spherical triangle lies within its circumradius of a vertex; the margin
+  // absorbs the rounding of the grid and of the dot products.
+  c.delta = largest + 1e-6;
+  return c;
+}
+
+void SphereCoverageScratch::reserve(std::size_t neighbours) {
+  if (caps.size() < neighbours) {
+    caps.resize(neighbours);
+    certify.resize(neighbours);
+    kept.resize(neighbours);
+    order.resize(neighbours);
+    arcs.resize(2 * neighbours);
+  }
+}
+
+CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32_t> neighbours,
+                               std::span<const Vec<3>> positions, double radius,
+                               SphereCoverageScratch& s, const CoverageCertificate* cert) {
+  CoverageResult result;
+  const double two_r = 2.0 * radius;
+  std::size_t n = 0;
+  for (const std::uint32_t j : neighbours) {
+    const Vec<3> dx = positions[j] - centre;
+    const double d = dx.norm();
+    if (d < kCoverageCoincident * radius || d >= two_r) continue;
+    SphereCap& c = s.caps[n];
+    c.cos_a = d / two_r;
+    c.sin_a = std::sqrt(std::max(0.0, 1.0 - c.cos_a * c.cos_a));
+    if (c.sin_a < kCoverageGapTolerance) continue;  // tangent sphere
+    c.axis = dx / d;
+    ++n;
+  }
+  if (n == 0) return result;  // no neighbour: uncovered, no direction
+
+  if (cert != nullptr) {
+    const double cd = std::cos(cert->delta), sd = std::sin(cert->delta);
+    for (std::size_t k = 0; k < n; ++k) {
+      const SphereCap& c = s.caps[k];
+      // The delta-ball about v lies in cap k iff angle(v, u_k) < a_k - delta.
+      s.certify[k] = c.cos_a < cd ? c.cos_a * cd + c.sin_a * sd + 1e-12 : 2.0;
+    }
+    std::size_t last = 0;  // the cap that held the previous sample: neighbours share caps
+    bool all = true;
+    for (const Vec<3>& v : cert->directions) {
+      if (v.dot(s.caps[last].axis) > s.certify[last]) continue;
+      bool held = false;
+      for (std::size_t k = 0; k < n && !held; ++k) {
+        if (v.dot(s.caps[k].axis) > s.certify[k]) {
+          held = true;
+          last = k;
+        }
+      }
+      if (!held) {
+        all = false;
+        break;
+      }
+    }
+    if (all) {
+      result.uncovered = false;
+      result.certified = true;
+      return result;
+    }
+  }
+
+  // Largest caps first (ties by neighbour order), so a cap only needs testing against kept ones.
+  for (std::size_t k = 0; k < n; ++k) s.order[k] = static_cast<std::uint32_t>(k);
+  std::sort(s.order.begin(), s.order.begin() + static_cast<std::ptrdiff_t>(n),
+            [&](std::uint32_t a, std::uint32_t b) {
+              const double ca = s.caps[a].cos_a, cb = s.caps[b].cos_a;
+              return ca < cb || (ca == cb && a < b);
+            });
+  std::size_t m = 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    const SphereCap& c = s.caps[s.order[q]];
+    bool inside = false;
+    for (std::size_t p = 0; p < m && !inside; ++p) {
+      const SphereCap& big = s.kept[p];
+      // cos(a_big - a_c) with a_big >= a_c.
+      const double cos_diff = big.cos_a * c.cos_a + big.sin_a * c.sin_a;
+      inside = big.axis.dot(c.axis) >= cos_diff - kContainSlack;
+    }
+    if (!inside) s.kept[m++] = c;
+  }
+  for (std::size_t k = 0; k < m; ++k) rim_basis(s.kept[k].axis, s.kept[k].e1, s.kept[k].e2);
+  result.caps = static_cast<std::uint32_t>(m);
+
+  Vec<3> area = Vec<3>::Zero();  // vector area of the uncovered set, times -2
+  bool uncovered = false;
+  for (std::size_t j = 0; j < m; ++j) {
+    const SphereCap& cj = s.kept[j];
+    std::size_t na = 0;
+    bool full = false;
+    for (std::size_t k = 0; k < m && !full; ++k) {
+      if (k == j) continue;
+      const SphereCap& ck = s.kept[k];
+      // v(phi) . u_k = A + bc cos phi + bs sin phi > cos a_k.
+      const double a = cj.cos_a * cj.axis.dot(ck.axis);
+      const double bc = cj.sin_a * cj.e1.dot(ck.axis);
+      const double bs = cj.sin_a * cj.e2.dot(ck.axis);
+      const double rho = std::hypot(bc, bs);
+      const double rhs = ck.cos_a - a;  // need rho cos(phi - psi) > rhs
+      if (rhs >= rho) continue;         // rim j misses cap k
+      if (rhs < -rho) {                 // rim j inside cap k
+        full = true;
+        break;
+      }
+      const double half = std::acos(rhs / rho);
+      double lo = std::atan2(bs, bc) - half;
+      if (lo < 0.0) lo += kTwoPi;
+      if (lo < 0.0) lo += kTwoPi;
+      if (lo >= kTwoPi) lo -= kTwoPi;
+      const double hi = lo + 2.0 * half;
+      if (hi > kTwoPi) {
+        s.arcs[na++] = {lo, kTwoPi};
+        s.arcs[na++] = {0.0, hi - kTwoPi};
+      } else {
+        s.arcs[na++] = {lo, hi};
+      }
+    }
+    if (full) continue;
+    const double tol_phi = kCoverageGapTolerance / cj.sin_a;
+    if (na == 0) {
+      uncovered = true;
+      area += rim_moment(cj, 0.0, kTwoPi);
+      continue;
+    }
+    std::sort(s.arcs.begin(), s.arcs.begin() + static_cast<std::ptrdiff_t>(na),
+              [](const RimArc& x, const RimArc& y) {
+                return x.begin < y.begin || (x.begin == y.begin && x.end < y.end);
+              });
+    const double lead = s.arcs[0].begin;  // gap [0, lead) joins the last one across 2 pi
+    double reach = s.arcs[0].end;
+    for (std::size_t q = 1; q < na; ++q) {
+      const RimArc& arc = s.arcs[q];
+      if (arc.begin - reach > tol_phi) {
+        uncovered = true;
+        area += rim_moment(cj, reach, arc.begin);
+      }
+      reach = std::max(reach, arc.end);
+    }
+    if (lead + (kTwoPi - reach) > tol_phi) {
+      uncovered = true;
+      area += rim_moment(cj, reach, kTwoPi + lead);
+    }
+  }
+  result.uncovered = uncovered;
+  if (uncovered) {
+    const double norm = area.norm();
+    // The vector area is -area / 2; below this it is rounding (a symmetric uncovered set).
+    if (norm > 1e-9) result.outward = -area / norm;
+  }
+  return result;
+}
+
+}  // namespace meniscus

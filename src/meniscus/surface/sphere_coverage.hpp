@@ -1,0 +1,91 @@
+#pragma once
+// Sphere coverage test of Haque & Dilts (2007), the 3D free-surface detection of Zhang (2010,
+// section 2.2.1), as NOTES.md reconstructs it.
+//
+// Particle i carries a sphere of radius r. A neighbour j at distance 0 < d < 2r covers the open
+// cap {v : v . u_j > cos a_j} of i's unit sphere of directions, u_j the direction to j and
+// cos a_j = d / (2r): exactly the points of i's sphere closer than r to j. The uncovered set U is
+// closed; when it is neither empty nor the whole sphere its boundary lies on cap rims. So the
+// sphere is covered iff every rim point lies inside some other (open) cap. On rim j,
+// v(phi) = cos a_j u_j + sin a_j (cos phi e1 + sin phi e2), and cap k covers
+// {phi : rho cos(phi - psi) > cos a_k - cos a_j (u_j . u_k)}: all, none or one arc in closed
+// form. The arcs are sorted and swept per rim with wrap-around; any gap means surface.
+// Cost O(Na^2 log Na) per particle, no allocation once the scratch has grown.
+//
+// Outward direction: the area-weighted mean direction of U, its vector area
+// int_U v dA = 1/2 oint_{dU} v x dv, summed in closed form over the uncovered rim arcs (each
+// traversed with U on its left). It points away from the neighbours (a pair: -u_j; a flat
+// face: the face normal) and is zero when U is empty, the whole sphere (no neighbour) or
+// symmetric (a particle in the middle of a filament).
+//
+// Tolerances, all fixed, so the result is a deterministic function of the positions:
+//   - neighbours with d < kCoincident r are skipped (a coincident sphere covers no point of i's);
+//     caps with sin a < kGapTolerance (tangent spheres) are skipped: their rims would only carry
+//     gaps below the tolerance;
+//   - a cap is dropped when it lies inside a kept larger one up to 1e-12 in cos of the angle
+//     (about 1.4e-6 rad), which also removes exact duplicates; dropping never opens a gap wider
+//     than the tolerance below;
+//   - a gap counts when its arc length on the unit sphere, sin a_j * dphi, exceeds
+//     kGapTolerance = 1e-6 rad: lattices put several rims through one point, and these
+//     zero-width gaps (and acos's sqrt(eps) error at tangency) must not flag interior particles.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "meniscus/core/vector.hpp"
+
+namespace meniscus {
+
+struct SphereCap {
+  Vec<3> axis;    // u_j
+  Vec<3> e1, e2;  // orthonormal, e1 x e2 = axis: the rim parametrisation
+  double cos_a = 0.0, sin_a = 0.0;
+};
+
+struct RimArc {
+  double begin = 0.0, end = 0.0;  // phi, begin in [0, 2 pi), end <= 2 pi
+};
+
+// Per-thread buffers, grown by reserve() before a parallel loop and never inside it.
+struct SphereCoverageScratch {
+  std::vector<SphereCap> caps;
+  std::vector<double> certify;  // per cap: cos(a - delta), or > 1 when a <= delta
+  std::vector<SphereCap> kept;
+  std::vector<std::uint32_t> order;
+  std::vector<RimArc> arcs;
+
+  void reserve(std::size_t neighbours);
+};
+
+struct CoverageResult {
+  bool uncovered = true;            // on the free surface
+  Vec<3> outward = Vec<3>::Zero();  // unit mean direction of the uncovered set, or zero
+  std::uint32_t caps = 0;           // caps left after dropping contained ones (diagnostics)
+  bool certified = false;           // proved covered by the certificate, exact test skipped
+};
+
+// Cheap proof of coverage, tried before the exact test: sample directions whose balls of
+// angular radius `delta` cover the sphere (an icosahedral geodesic grid; delta bounds the
+// largest circumradius of its triangles, plus a margin). If every sample's delta-ball lies inside
+// one cap, the caps cover the sphere, with margin, so the exact test would say covered too: the
+// filter only ever answers "interior", never changes a result (checked in
+// tests/surface_3d_test.cpp), and spares the O(Na^2) test for most interior particles.
+struct CoverageCertificate {
+  std::vector<Vec<3>> directions;
+  double delta = 0.0;  // radians
+  // Geodesic grid of the icosahedron with each edge cut into `frequency` parts.
+  static CoverageCertificate geodesic(int frequency);
+};
+
+inline constexpr double kCoverageGapTolerance = 1e-6;
+inline constexpr double kCoverageCoincident = 1e-12;
+
+// Coverage of the sphere of radius `radius` about `centre` by the spheres (same radius) of the
+// listed neighbours; neighbours at 2 r or beyond are ignored. `scratch` must have been reserved
+// for at least neighbours.size() entries. `certificate` (optional) is tried first.
+CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32_t> neighbours,
+                               std::span<const Vec<3>> positions, double radius,
+                               SphereCoverageScratch& scratch,
+                               const CoverageCertificate* certificate = nullptr);
+
+}  // namespace meniscus
