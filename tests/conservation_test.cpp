@@ -190,10 +190,11 @@ TEST(Conservation, EnergyGrowthWithXsphReported) {
 }
 
 template <int Dim>
-ParticleStore<Dim> run_with_threads(int threads, int steps) {
+ParticleStore<Dim> run_with_threads(int threads, int steps, const char* surface_model) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   Case c = testing::water_case(Dim);
+  c.surface.model = surface_model;
   c.discretization.reorder_every = 10;
   auto sim = make_drop<Dim>(c, Dim == 2 ? 12.0 : 6.0, 500.0, Vec<Dim>::Zero(), 0.05);
   for (int k = 0; k < steps; ++k) sim.step();
@@ -202,9 +203,9 @@ ParticleStore<Dim> run_with_threads(int threads, int steps) {
 }
 
 template <int Dim>
-void expect_thread_count_independent() {
-  const auto one = run_with_threads<Dim>(1, 100);
-  const auto two = run_with_threads<Dim>(2, 100);
+void expect_thread_count_independent(const char* surface_model) {
+  const auto one = run_with_threads<Dim>(1, 100, surface_model);
+  const auto two = run_with_threads<Dim>(2, 100, surface_model);
   ASSERT_EQ(one.size(), two.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < one.size(); ++i) {
@@ -215,8 +216,11 @@ void expect_thread_count_independent() {
   EXPECT_LT(worst, 1e-12);
 }
 
-TEST(Conservation, ThreadCountIndependent2D) { expect_thread_count_independent<2>(); }
-TEST(Conservation, ThreadCountIndependent3D) { expect_thread_count_independent<3>(); }
+TEST(Conservation, ThreadCountIndependent2D) { expect_thread_count_independent<2>("none"); }
+TEST(Conservation, ThreadCountIndependent3D) { expect_thread_count_independent<3>("none"); }
+// With detection, Eq 2's fixed point and reconstruction in every evaluation.
+TEST(Conservation, ThreadCountIndependentWithSurface2D) { expect_thread_count_independent<2>("zhang2010"); }
+TEST(Conservation, ThreadCountIndependentWithSurface3D) { expect_thread_count_independent<3>("zhang2010"); }
 
 }  // namespace
 }  // namespace meniscus

@@ -158,10 +158,11 @@ std::vector<KeySpec> build_schema() {
        .type = T::kFloat,
        .presence = P::kDefault,
        .default_value = 1.0,
-       .lower = above(0.7071067811865476),
-       .upper = at_most(1.0),
+       .lower = above(0.8660254037844386),
+       .upper = at_most(2.0),
        .description = "radius of the coverage circle (2D) / sphere (3D) as a ratio to h; above "
-                      "1/sqrt(2) or a lattice's second row counts as surface",
+                      "sqrt(3)/2, or a cubic lattice's second layer counts as surface (1/sqrt(2) "
+                      "in 2D); above 1, the neighbour lists reach 2r instead of 2h",
        .set = [](Case& c, std::size_t,
                  const KeyValue& v) { c.surface.detection_radius = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.detection_radius; }});
