@@ -15,6 +15,7 @@ Commands register_commands(CLI::App& app) {
   register_check(app, commands);
   register_keys(app, commands);
   register_curvature(app, commands);
+  register_validate_geometry(app, commands);
   return commands;
 }
 

@@ -19,5 +19,6 @@ void register_run(CLI::App& app, Commands& commands);
 void register_check(CLI::App& app, Commands& commands);
 void register_keys(CLI::App& app, Commands& commands);
 void register_curvature(CLI::App& app, Commands& commands);
+void register_validate_geometry(CLI::App& app, Commands& commands);
 
 }  // namespace meniscus
