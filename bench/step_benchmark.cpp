@@ -2,6 +2,15 @@
 // viscous stress, momentum and XSPH, plus the neighbour-list rebuild) and of the neighbour-list
 // build alone, for a square (2D) or cube (3D) block of water of about 1e3 to 1e6 particles.
 //
+// step/*: the bare engine, [surface] model = "none". step_surface/*: the same step with the
+// free-surface treatment on (model = "zhang2010", paper reconstruction, no surface tension):
+// detection and reconstruction at each of the two evaluations, Eq 2's Shepard density on surface
+// particles. After its timed loop, step_surface times 2 x (detect + reconstruct) alone on the
+// simulation's own state and lists (steady_clock, best of a few), reported as
+// surface_ns_per_particle_step (the rest of the step is ns_per_particle_step minus that), with
+// surface_particles (surface flags at the end of the timed loop) and shepard_sweeps (Eq 2
+// fixed-point sweeps of each step's last evaluation, averaged).
+//
 // Reported per run: items_per_second = particle-steps per second of wall time, and the counters
 //   particles, threads, ns_per_particle_step, bytes_per_particle (Simulation::bytes() /
 //   particles) and neighbours_per_particle (mean neighbour-list row length, averaged over the
@@ -14,6 +23,8 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -25,6 +36,7 @@
 #include "meniscus/neighbours/cell_list.hpp"
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/simulation.hpp"
+#include "meniscus/surface/free_surface.hpp"
 
 namespace meniscus {
 namespace {
@@ -47,14 +59,15 @@ int side_for(std::int64_t n) {
 }
 
 // A block of water `side` spacings wide, h = dx, no surface tension; the lattice fill puts
-// exactly side^Dim particles in it (see fill.hpp).
+// exactly side^Dim particles in it (see fill.hpp). `surface_model`: [surface] model.
 template <int Dim>
-Case block_case(int side) {
+Case block_case(int side, const char* surface_model = "none") {
   const double size = side * kSpacing;
   const std::string centre = Dim == 2 ? "[0.0, 0.0]" : "[0.0, 0.0, 0.0]";
   const std::string extent = Dim == 2 ? fmt::format("[{0:.17g}, {0:.17g}]", size)
                                       : fmt::format("[{0:.17g}, {0:.17g}, {0:.17g}]", size);
-  const std::string toml = fmt::format(R"(
+  const std::string toml =
+      fmt::format(R"(
 name = "bench_block_{dim}d"
 dimension = {dim}
 [fluid]
@@ -66,6 +79,8 @@ surface_tension = 0.0
 spacing = {dx:.17g}
 smoothing_ratio = 1.0
 xsph_epsilon = 0.5
+[surface]
+model = "{model}"
 [time]
 end = 1.0
 [[body]]
@@ -75,9 +90,9 @@ size = {extent}
 [output]
 formats = []
 )",
-                                       fmt::arg("dim", Dim), fmt::arg("dx", kSpacing),
-                                       fmt::arg("shape", Dim == 2 ? "rectangle" : "box"),
-                                       fmt::arg("centre", centre), fmt::arg("extent", extent));
+                  fmt::arg("dim", Dim), fmt::arg("dx", kSpacing),
+                  fmt::arg("shape", Dim == 2 ? "rectangle" : "box"), fmt::arg("centre", centre),
+                  fmt::arg("extent", extent), fmt::arg("model", surface_model));
   return read_case_text(toml, fmt::format("<step_benchmark {}d, side {}>", Dim, side));
 }
 
@@ -105,18 +120,40 @@ void set_rate_counters(benchmark::State& state, std::size_t particles, int threa
   state.SetItemsProcessed(static_cast<std::int64_t>(particles) * state.iterations());
 }
 
+// Wall seconds of 2 x (detect + reconstruct), what one step spends in the surface treatment,
+// on a copy of `sim`'s state and its lists: the best of `repeats` after one warm-up.
 template <int Dim>
+double surface_seconds_per_step(const Simulation<Dim>& sim, int repeats) {
+  ParticleStore<Dim> store = sim.particles();
+  FreeSurface<Dim> surface(sim.surface()->params());
+  surface.detect(store, sim.cells());
+  surface.reconstruct(store, sim.cells());
+  double best = 1e300;
+  for (int k = 0; k < repeats; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int evaluation = 0; evaluation < 2; ++evaluation) {
+      surface.detect(store, sim.cells());
+      surface.reconstruct(store, sim.cells());
+    }
+    const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
+    best = std::min(best, took.count());
+  }
+  return best;
+}
+
+template <int Dim, bool Surface>
 void step_benchmark(benchmark::State& state) {
   const int side = side_for<Dim>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   omp_set_num_threads(threads);
-  const Case c = block_case<Dim>(side);
+  const Case c = block_case<Dim>(side, Surface ? "zhang2010" : "none");
   Simulation<Dim> sim(c, stirred_block<Dim>(c));
   for (int k = 0; k < kWarmUpSteps; ++k) sim.step();
   const ParticleStore<Dim> start = sim.particles();
 
   int steps_since_restart = 0;
-  double pairs = 0.0;  // summed over the timed steps
+  double pairs = 0.0;   // summed over the timed steps
+  double sweeps = 0.0;  // Eq 2 fixed-point sweeps of the corrector's evaluation, summed
   for (auto _ : state) {
     if (steps_since_restart == kStepsPerRestart) {
       state.PauseTiming();
@@ -128,6 +165,7 @@ void step_benchmark(benchmark::State& state) {
     sim.step();
     ++steps_since_restart;
     pairs += static_cast<double>(sim.cells().total_pairs());
+    sweeps += sim.density_workspace().last_iterations;
   }
 
   const std::size_t particles = sim.particles().owned;
@@ -136,6 +174,15 @@ void step_benchmark(benchmark::State& state) {
       pairs / static_cast<double>(state.iterations()) / static_cast<double>(particles);
   state.counters["bytes_per_particle"] =
       static_cast<double>(sim.bytes()) / static_cast<double>(particles);
+  if (Surface) {
+    std::size_t on_surface = 0;
+    for (std::size_t i = 0; i < particles; ++i) on_surface += sim.particles().surface[i];
+    const double surface_ns = 1e9 * surface_seconds_per_step(sim, particles >= 50'000 ? 3 : 5) /
+                              static_cast<double>(particles);
+    state.counters["surface_particles"] = static_cast<double>(on_surface);
+    state.counters["shepard_sweeps"] = sweeps / static_cast<double>(state.iterations());
+    state.counters["surface_ns_per_particle_step"] = surface_ns;
+  }
 }
 
 template <int Dim>
@@ -180,10 +227,23 @@ template <int Dim>
 void register_all() {
   for (const std::int64_t n : kNominalCounts) {
     for (const std::int64_t threads : {1, 2}) {
-      auto* b =
-          benchmark::RegisterBenchmark(fmt::format("step/{}d", Dim).c_str(), step_benchmark<Dim>);
+      auto* b = benchmark::RegisterBenchmark(fmt::format("step/{}d", Dim).c_str(),
+                                             step_benchmark<Dim, false>);
       b->Args({n, threads})->ArgNames({"n", "threads"});
       configure(b, Dim, n, true);
+    }
+  }
+  // The surface treatment on, 1 thread: 1e4 and 1e5 (and 1e6 in 2D, a few seconds).
+  for (const std::int64_t n : kNominalCounts) {
+    if (n < 10'000 || (Dim == 3 && n > 100'000)) continue;
+    auto* b = benchmark::RegisterBenchmark(fmt::format("step_surface/{}d", Dim).c_str(),
+                                           step_benchmark<Dim, true>);
+    b->Args({n, 1})->ArgNames({"n", "threads"});
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+    if (n >= 100'000 && (Dim == 3 || n >= 1'000'000)) {
+      b->Iterations(3);  // 1.3 to 1.5 s per step
+    } else {
+      b->MinTime(0.5);
     }
   }
   for (const std::int64_t n : kNominalCounts) {
