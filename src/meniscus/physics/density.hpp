@@ -33,7 +33,11 @@ struct DensityWorkspace {
 
 struct ShepardControl {
   ShepardScheme scheme = ShepardScheme::kConverged;
-  double tolerance = 1e-10;  // max relative change of a sweep that ends the fixed point
+  // Max relative change of a sweep that ends the fixed point. The iteration contracts by about
+  // 0.85 a sweep, so the density is then within ~1e-7 of the fixed point: a pressure error of
+  // 1e-7 rho0 c^2 (0.04 Pa at c = 20 m/s, against a Laplace pressure of 625 Pa in the paper's
+  // 2D drop). 1e-10 took 80-90 sweeps per evaluation; this takes about a third fewer.
+  double tolerance = 1e-8;
   int max_iterations = 200;
 };
 
