@@ -1,4 +1,5 @@
 #include "meniscus/io/plot.hpp"
+#include "meniscus/io/cairo_image.hpp"
 
 #include <cairo.h>
 #include <fmt/format.h>
@@ -31,8 +32,8 @@ constexpr double kPalette[][3] = {
 constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
 constexpr int kMarkerShapes = 7;
 
-using SurfacePtr = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
-using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
+using SurfacePtr = CairoSurfacePtr;
+using ContextPtr = CairoContextPtr;
 
 // One axis: data range and where it lands in pixels (p0 at lo, p1 at hi).
 struct Axis {
@@ -498,11 +499,6 @@ SurfacePtr render_surface(const PlotSpec& spec) {
   return surface;
 }
 
-cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
 }  // namespace
 
 Eigen::Vector3d plot_colour(int index) {
@@ -519,36 +515,12 @@ Eigen::Vector2d plot_to_pixel(const PlotSpec& spec, double x, double y) {
 
 RgbImage render_plot(const PlotSpec& spec) {
   const SurfacePtr surface = render_surface(spec);
-  RgbImage image;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.rgb.resize(3 * static_cast<std::size_t>(image.width) * image.height);
-  const unsigned char* data = cairo_image_surface_get_data(surface.get());
-  const int stride = cairo_image_surface_get_stride(surface.get());
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      // RGB24 pixels are native-endian 32-bit words 0x00RRGGBB.
-      std::uint32_t word;
-      std::memcpy(&word, data + static_cast<std::size_t>(y) * stride + 4 * x, sizeof(word));
-      const std::size_t at = 3 * (static_cast<std::size_t>(y) * image.width + x);
-      image.rgb[at] = static_cast<std::uint8_t>(word >> 16);
-      image.rgb[at + 1] = static_cast<std::uint8_t>(word >> 8);
-      image.rgb[at + 2] = static_cast<std::uint8_t>(word);
-    }
-  }
-  return image;
+  return rgb_image(surface.get());
 }
 
 std::string plot_png_document(const PlotSpec& spec) {
   const SurfacePtr surface = render_surface(spec);
-  std::string bytes;
-  const cairo_status_t status =
-      cairo_surface_write_to_png_stream(surface.get(), &append_to_string, &bytes);
-  if (status != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(std::string("plot: encoding failed: ") +
-                             cairo_status_to_string(status));
-  }
-  return bytes;
+  return encode_png(surface.get(), "plot");
 }
 
 void write_plot_png(const std::filesystem::path& path, const PlotSpec& spec) {

@@ -1,4 +1,5 @@
 #include "meniscus/io/png_writer.hpp"
+#include "meniscus/io/cairo_image.hpp"
 
 #include <cairo.h>
 #include <fmt/format.h>
@@ -33,8 +34,8 @@ constexpr int kColourClasses = 256;
 // A contrasting ring for free-surface particles: red is absent from viridis.
 constexpr double kSurfaceRing[3] = {0.80, 0.0, 0.10};
 
-using SurfacePtr = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
-using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
+using SurfacePtr = CairoSurfacePtr;
+using ContextPtr = CairoContextPtr;
 
 // Pixel geometry of one frame; everything scales with the picture so small previews stay legible.
 struct Layout {
@@ -238,11 +239,6 @@ SurfacePtr render_surface(const ParticleStore<Dim>& store, const PngStyle& style
   return surface;
 }
 
-cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
 }  // namespace
 
 Eigen::Vector3d viridis(double t) {
@@ -262,37 +258,13 @@ Eigen::Vector2d world_to_pixel(const PngStyle& style, const Eigen::Vector2d& wor
 template <int Dim>
 RgbImage render_image(const ParticleStore<Dim>& store, const PngStyle& style) {
   const SurfacePtr surface = render_surface(store, style);
-  RgbImage image;
-  image.width = style.width;
-  image.height = style.height;
-  image.rgb.resize(3 * static_cast<std::size_t>(image.width) * image.height);
-  const unsigned char* data = cairo_image_surface_get_data(surface.get());
-  const int stride = cairo_image_surface_get_stride(surface.get());
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      // RGB24 pixels are native-endian 32-bit words 0x00RRGGBB.
-      std::uint32_t word;
-      std::memcpy(&word, data + static_cast<std::size_t>(y) * stride + 4 * x, sizeof(word));
-      const std::size_t at = 3 * (static_cast<std::size_t>(y) * image.width + x);
-      image.rgb[at] = static_cast<std::uint8_t>(word >> 16);
-      image.rgb[at + 1] = static_cast<std::uint8_t>(word >> 8);
-      image.rgb[at + 2] = static_cast<std::uint8_t>(word);
-    }
-  }
-  return image;
+  return rgb_image(surface.get());
 }
 
 template <int Dim>
 std::string png_document(const ParticleStore<Dim>& store, const PngStyle& style) {
   const SurfacePtr surface = render_surface(store, style);
-  std::string bytes;
-  const cairo_status_t status =
-      cairo_surface_write_to_png_stream(surface.get(), &append_to_string, &bytes);
-  if (status != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(std::string("png: encoding failed: ") +
-                             cairo_status_to_string(status));
-  }
-  return bytes;
+  return encode_png(surface.get(), "png");
 }
 
 template <int Dim>
