@@ -170,13 +170,16 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
       const double a = cj.cos_a * cj.axis.dot(ck.axis);
       const double bc = cj.sin_a * cj.e1.dot(ck.axis);
       const double bs = cj.sin_a * cj.e2.dot(ck.axis);
-      const double rho = std::hypot(bc, bs);
+      // Both tests squared, so the root is taken only for caps that cut the rim (most pairs do
+      // not); the components are bounded by 1, so no hypot is needed against overflow.
+      const double rho2 = bc * bc + bs * bs;
       const double rhs = ck.cos_a - a;  // need rho cos(phi - psi) > rhs
-      if (rhs >= rho) continue;         // rim j misses cap k
-      if (rhs < -rho) {                 // rim j inside cap k
+      if (rhs >= 0.0 && rhs * rhs >= rho2) continue;  // rhs >= rho: rim j misses cap k
+      if (rhs < 0.0 && rhs * rhs > rho2) {            // rhs < -rho: rim j inside cap k
         full = true;
         break;
       }
+      const double rho = std::sqrt(rho2);
       const double half = std::acos(rhs / rho);
       double lo = std::atan2(bs, bc) - half;
       if (lo < 0.0) lo += kTwoPi;
