@@ -13,31 +13,16 @@ namespace {
 
 constexpr std::size_t kBlock = 4096;
 
-template <int Dim>
-struct Partial {
-  double kinetic = 0.0, compression = 0.0, mass = 0.0, volume = 0.0;
-  std::size_t surface = 0;
-  Vec<Dim> first = Vec<Dim>::Zero();  // sum m x
-  Vec<Dim> momentum = Vec<Dim>::Zero();
-  AngularVec<Dim> angular = AngularVec<Dim>::Zero();
-  Vec<Dim> lo = Vec<Dim>::Constant(std::numeric_limits<double>::infinity());
-  Vec<Dim> hi = Vec<Dim>::Constant(-std::numeric_limits<double>::infinity());
-  double max_speed2 = 0.0;
-  double min_rho = std::numeric_limits<double>::infinity();
-  double max_rho = -std::numeric_limits<double>::infinity();
-  Vec<Dim> second = Vec<Dim>::Zero();  // sum m (x - xc)^2, second pass
-};
-
 }  // namespace
 
 template <int Dim>
 Diagnostics<Dim> DiagnosticsCalculator<Dim>::compute(const ParticleStore<Dim>& store,
                                                      double rest_density, double sound_speed) {
-  using P = Partial<Dim>;
+  using P = detail::DiagnosticsPartial<Dim>;
   const std::size_t n = store.owned;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  if (scratch_.size() < blocks * sizeof(P)) scratch_.resize(blocks * sizeof(P));
-  P* partial = reinterpret_cast<P*>(scratch_.data());
+  if (scratch_.size() < blocks) scratch_.resize(blocks);
+  P* partial = scratch_.data();
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -62,7 +47,7 @@ Diagnostics<Dim> DiagnosticsCalculator<Dim>::compute(const ParticleStore<Dim>& s
       p.min_rho = std::min(p.min_rho, rho);
       p.max_rho = std::max(p.max_rho, rho);
     }
-    new (&partial[b]) P(p);
+    partial[b] = p;
   }
   P total;
   for (std::size_t b = 0; b < blocks; ++b) {

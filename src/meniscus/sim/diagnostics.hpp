@@ -6,6 +6,7 @@
 //   angular momentum about the origin, sum_i m_i x_i x v_i (z component in 2D)
 // Sums are taken in fixed blocks of particles and the blocks added in order, so the values do
 // not depend on the thread count (needed for reproducible and bitwise-restartable runs).
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,25 @@ struct Diagnostics {
   double max_density = 0.0;
 };
 
+namespace detail {
+// Sums over one block of particles.
+template <int Dim>
+struct DiagnosticsPartial {
+  double kinetic = 0.0, compression = 0.0, mass = 0.0, volume = 0.0;
+  std::size_t surface = 0;
+  Vec<Dim> first = Vec<Dim>::Zero();  // sum m x
+  Vec<Dim> momentum = Vec<Dim>::Zero();
+  AngularVec<Dim> angular = AngularVec<Dim>::Zero();
+  Vec<Dim> lo = Vec<Dim>::Constant(std::numeric_limits<double>::infinity());
+  Vec<Dim> hi = Vec<Dim>::Constant(-std::numeric_limits<double>::infinity());
+  double max_speed2 = 0.0;
+  double min_rho = std::numeric_limits<double>::infinity();
+  double max_rho = -std::numeric_limits<double>::infinity();
+  Vec<Dim> second = Vec<Dim>::Zero();  // sum m (x - xc)^2, second pass
+};
+
+}  // namespace detail
+
 template <int Dim>
 class DiagnosticsCalculator {
  public:
@@ -40,7 +60,7 @@ class DiagnosticsCalculator {
                            double sound_speed);
 
  private:
-  std::vector<char> scratch_;  // per-block partial sums, reused between calls
+  std::vector<detail::DiagnosticsPartial<Dim>> scratch_;  // per-block sums, reused between calls
 };
 
 // The CSV header and one row (no trailing newline in the header; rows end with '\n').
