@@ -16,6 +16,8 @@ Commands register_commands(CLI::App& app) {
   register_keys(app, commands);
   register_curvature(app, commands);
   register_validate_geometry(app, commands);
+  register_analyze(app, commands);
+  register_sweep(app, commands);
   return commands;
 }
 

@@ -20,5 +20,7 @@ void register_check(CLI::App& app, Commands& commands);
 void register_keys(CLI::App& app, Commands& commands);
 void register_curvature(CLI::App& app, Commands& commands);
 void register_validate_geometry(CLI::App& app, Commands& commands);
+void register_analyze(CLI::App& app, Commands& commands);
+void register_sweep(CLI::App& app, Commands& commands);
 
 }  // namespace meniscus

@@ -79,6 +79,7 @@ surface_tension = 0.0
 spacing = {dx:.17g}
 smoothing_ratio = 1.0
 xsph_epsilon = 0.5
+shifting = 0.0
 [surface]
 model = "{model}"
 [time]
@@ -87,6 +88,7 @@ end = 1.0
 shape = "{shape}"
 center = {centre}
 size = {extent}
+fill = "lattice"
 [output]
 formats = []
 )",

@@ -82,6 +82,7 @@ end = 1.0
 [[body]]
 center = {centre}
 {body}
+fill = "lattice"
 [output]
 formats = []
 )",

@@ -86,6 +86,7 @@ max_steps = 5
 shape = "box"
 center = [0.0, 0.0, 0.0]
 size = [$size, $size, $size]
+fill = "lattice"
 [output]
 formats = []
 EOF

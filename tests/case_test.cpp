@@ -168,7 +168,7 @@ TEST(CaseDefaults, FilledInWhenAbsent) {
   ASSERT_EQ(c.bodies.size(), 1u);
   EXPECT_EQ(c.bodies[0].velocity, (std::vector<double>{0.0, 0.0}));
   EXPECT_EQ(c.bodies[0].angular_velocity, (std::vector<double>{0.0}));
-  EXPECT_EQ(c.bodies[0].fill, "lattice");
+  EXPECT_EQ(c.bodies[0].fill, "relaxed");
   EXPECT_TRUE(c.wants("vtu"));
   EXPECT_FALSE(c.wants("csv"));
 }

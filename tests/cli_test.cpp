@@ -1,46 +1,24 @@
 // The meniscus program as a user runs it: exit codes and messages for bad input (and no output
 // written), `check` on every shipped case, and a short run whose outputs are read back.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "../app/exit_codes.hpp"
+#include "cli_test_support.hpp"
 
 namespace meniscus {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-Outcome run_meniscus(const std::string& arguments) {
-  const std::string command = std::string(MENISCUS_EXE) + " " + arguments + " 2>&1";
-  Outcome outcome;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return outcome;
-  std::array<char, 4096> buffer{};
-  std::size_t got;
-  while ((got = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) outcome.output.append(buffer.data(), got);
-  const int status = pclose(pipe);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return outcome;
-}
+using cli_test::Outcome;
+using cli_test::run_meniscus;
+using cli_test::shell_quote;
 
 class Cli : public ::testing::Test {
  protected:

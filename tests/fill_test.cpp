@@ -29,6 +29,7 @@ BodySpec body_2d(const std::string& shape, std::vector<double> center = {0.0, 0.
   b.center = std::move(center);
   b.velocity = {0.0, 0.0};
   b.angular_velocity = {0.0};
+  b.fill = "lattice";
   return b;
 }
 
@@ -38,6 +39,7 @@ BodySpec body_3d(const std::string& shape, std::vector<double> center = {0.0, 0.
   b.center = std::move(center);
   b.velocity = {0.0, 0.0, 0.0};
   b.angular_velocity = {0.0, 0.0, 0.0};
+  b.fill = "lattice";
   return b;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // A validated, fully resolved case: every key has its value (given or default), in SI units.
 // Vectors are stored with `dimension` components; the engine converts them to Vec<Dim>.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ struct DiscretizationParams {
   double smoothing_ratio = 1.0;   // h / dx
   double xsph_epsilon = 0.5;      // Eq 4
   int reorder_every = 50;         // steps between cell reorderings (0: never)
+  std::string density = "summation";  // summation (Eqs 1-2, the paper's) | continuity
+  double shifting = 0.0;          // particle shifting coefficient A (0: off; particle_shifting.hpp)
 
   friend bool operator==(const DiscretizationParams&, const DiscretizationParams&) = default;
 };
@@ -43,7 +46,20 @@ struct SurfaceCaseParams {
   std::string shepard = "converged";   // converged | lagged reading of Eq 2
   double detection_radius = 1.0;       // r / h of the coverage circle (2D) or sphere (3D)
   std::string reconstruction = "paper";  // paper | high_order
+  std::string momentum_correction = "per_piece";  // per_piece | none (net surface force kept)
+  std::string delta = "spacing";  // spacing (1/dx, Eq 7) | kernel (surface_force.hpp)
+  std::string force_spread = "surface";  // surface (Eq 7 on the surface layer) | kernel
+  std::int64_t smoothing = 0;          // passes of curvature / normal smoothing along the surface
   friend bool operator==(const SurfaceCaseParams&, const SurfaceCaseParams&) = default;
+};
+
+// The relaxation pass of fill = "relaxed" (relax.hpp).
+struct RelaxParams {
+  std::int64_t packing_sweeps = 300;  // shifting sweeps of the packing (body_fitted.hpp)
+  std::int64_t steps = 0;       // at most; 0: no relaxation (the default, see relax.hpp)
+  double damping = 0.02;        // velocities times (1 - damping) after each step
+  double tolerance = 1.0e-4;    // m/s: stop when the largest speed is below
+  friend bool operator==(const RelaxParams&, const RelaxParams&) = default;
 };
 
 struct TimeParams {
@@ -64,7 +80,9 @@ struct BodySpec {
   std::vector<double> size;               // rectangle, box (full side lengths)
   std::vector<double> velocity;           // dimension components
   std::vector<double> angular_velocity;   // 1 component in 2D, 3 in 3D, rad/s about center
-  std::string fill = "lattice";           // lattice (relaxed arrives with surface tension)
+  double strain_rate = 0.0;               // 1/s: v += s (x, -y) in 2D, s (x, -y/2, -z/2) in 3D
+  std::string fill = "relaxed";           // relaxed (body-fitted, rest masses) | lattice
+  std::string initial_pressure = "laplace";  // laplace | zero (relaxed fill only)
 
   friend bool operator==(const BodySpec&, const BodySpec&) = default;
 };
@@ -85,6 +103,7 @@ struct Case {
   DiscretizationParams discretization;
   SurfaceCaseParams surface;
   TimeParams time;
+  RelaxParams relax;
   std::vector<BodySpec> bodies;
   OutputParams output;
 

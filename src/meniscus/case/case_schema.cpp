@@ -13,6 +13,7 @@ namespace {
 Bound above(double v) { return Bound{v, false}; }
 Bound at_least(double v) { return Bound{v, true}; }
 Bound at_most(double v) { return Bound{v, true}; }
+Bound below(double v) { return Bound{v, false}; }
 
 // Accessor helpers: the schema stores plain function pointers (captureless lambdas), which keeps
 // the table a constant with no state of its own.
@@ -134,6 +135,30 @@ std::vector<KeySpec> build_schema() {
          return static_cast<std::int64_t>(c.discretization.reorder_every);
        }});
 
+  add({.path = "discretization.density",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("summation"),
+       .choices = {"summation", "continuity"},
+       .description = "density: summation (Eq 1, Shepard-normalised on the surface by Eq 2; the "
+                      "paper's) or continuity (d rho/dt = sum m_j v_ij . grad W_ij, integrated "
+                      "from the initial density; no Shepard step)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.density = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.discretization.density; }});
+
+  add({.path = "discretization.shifting",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.0,
+       .lower = at_least(0),
+       .upper = at_most(0.5),
+       .description = "particle shifting after each step, dr = -A h^2 grad C, tangential near "
+                      "the surface (particle_shifting.hpp); 0 is the paper's method",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.shifting = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.discretization.shifting; }});
+
   // ---- [surface]
   add({.path = "surface.model",
        .type = T::kString,
@@ -176,6 +201,92 @@ std::vector<KeySpec> build_schema() {
        .set = [](Case& c, std::size_t,
                  const KeyValue& v) { c.surface.reconstruction = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.reconstruction; }});
+
+  add({.path = "surface.momentum_correction",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("per_piece"),
+       .choices = {"per_piece", "none"},
+       .description = "the paper's surface force is not pairwise: per_piece removes each "
+                      "connected piece of fluid's net surface force evenly over its surface "
+                      "particles (momentum conserved to round-off); none keeps Eq 7 as it is",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.surface.momentum_correction = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.momentum_correction; }});
+
+  add({.path = "surface.delta",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("spacing"),
+       .choices = {"spacing", "kernel"},
+       .description = "surface delta function of Eq 7: spacing (1/dx, the paper's) or kernel "
+                      "(2 n . sum V_j grad W_ij, the value that balances the scheme's own "
+                      "pressure push at the Laplace pressure; surface_force.hpp)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.delta = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.delta; }});
+  add({.path = "surface.force_spread",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("surface"),
+       .choices = {"surface", "kernel"},
+       .description = "where Eq 7 acts: surface (on the surface particles only, the paper's) or "
+                      "kernel (each surface particle's force shared over its kernel support, "
+                      "total kept; surface_force.hpp)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.force_spread = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.force_spread; }});
+  add({.path = "surface.smoothing",
+       .type = T::kInteger,
+       .presence = P::kDefault,
+       .default_value = std::int64_t{0},
+       .lower = at_least(0),
+       .upper = at_most(8),
+       .description = "passes of kernel-weighted averaging of curvature and normal over each "
+                      "surface particle's surface neighbours (geometry_smoothing.hpp); 0 is the "
+                      "paper's method",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.smoothing = as_integer(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.smoothing; }});
+
+  // ---- [relax]
+  add({.path = "relax.packing_sweeps",
+       .type = T::kInteger,
+       .presence = P::kDefault,
+       .default_value = std::int64_t{300},
+       .lower = at_least(0),
+       .upper = at_most(100000),
+       .description = "relaxed fill: particle-shifting sweeps that pack curved bodies with a "
+                      "smooth outer layer (body_fitted.hpp); 0 leaves the clipped lattice with "
+                      "its outer layer projected onto the shape",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.packing_sweeps = as_integer(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.packing_sweeps; }});
+  add({.path = "relax.steps",
+       .type = T::kInteger,
+       .presence = P::kDefault,
+       .default_value = std::int64_t{0},
+       .lower = at_least(0),
+       .upper = at_most(1.0e7),
+       .description = "relaxed fill: at most this many damped steps to bring curved bodies to "
+                      "rest in their equal-volume circle / sphere before the run (relax.hpp); "
+                      "0: none",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.steps = as_integer(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.steps; }});
+  add({.path = "relax.damping",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.02,
+       .lower = above(0),
+       .upper = below(1),
+       .description = "relaxation: velocities are multiplied by (1 - damping) after each step",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.damping = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.damping; }});
+  add({.path = "relax.tolerance",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 1.0e-4,
+       .lower = above(0),
+       .unit = "m/s",
+       .description = "relaxation stops once the largest speed is below this",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.tolerance = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.tolerance; }});
 
   // ---- [time]
   add({.path = "time.end",
@@ -290,15 +401,40 @@ std::vector<KeySpec> build_schema() {
        .get = [](const Case& c, std::size_t b) -> KeyValue {
          return c.bodies[b].angular_velocity;
        }});
+  add({.path = "body.strain_rate",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.0,
+       .unit = "1/s",
+       .description = "initial pure straining motion about the centre, v = s (x, -y) in 2D and "
+                      "s (x, -y/2, -z/2) in 3D (divergence-free; starts a mode-2 oscillation "
+                      "from a round drop)",
+       .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].strain_rate = as_float(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].strain_rate; }});
   add({.path = "body.fill",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("lattice"),
-       .choices = {"lattice"},
+       .default_value = std::string("relaxed"),
+       .choices = {"relaxed", "lattice"},
        .description =
-           "initial particle layout (lattice: centre + (k + 0 or 1/2) dx per axis, see fill.hpp)",
+           "initial particles: relaxed (curved shapes in concentric layers, rectangles and boxes "
+           "on the lattice, masses solved so that the summation density is uniform; see "
+           "body_fitted.hpp) or lattice (the paper's: centre + (k + 0 or 1/2) dx per axis, equal "
+           "masses rho0 dx^dim)",
        .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].fill = as_string(v); },
        .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].fill; }});
+  add({.path = "body.initial_pressure",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("laplace"),
+       .choices = {"laplace", "zero"},
+       .description =
+           "relaxed fill: the uniform initial pressure, laplace (sigma (dim - 1) / R of the "
+           "circle / sphere of the same volume, so the drop starts near its equilibrium "
+           "compression) or zero (density rho0)",
+       .set = [](Case& c, std::size_t b,
+                 const KeyValue& v) { c.bodies[b].initial_pressure = as_string(v); },
+       .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].initial_pressure; }});
 
   // ---- [output]
   add({.path = "output.every",
@@ -399,7 +535,7 @@ const KeySpec* find_key_spec(std::string_view path) {
 }
 
 const std::vector<std::string>& case_tables() {
-  static const std::vector<std::string> tables = {"fluid", "discretization", "surface", "time",
+  static const std::vector<std::string> tables = {"fluid", "discretization", "surface", "relax", "time",
                                                   "body", "output"};
   return tables;
 }

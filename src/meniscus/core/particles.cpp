@@ -28,12 +28,14 @@ void ParticleStore<Dim>::permute(const std::vector<std::size_t>& order,
   apply_order(density, order, s.scalars);
   apply_order(position0, order, s.vectors);
   apply_order(velocity0, order, s.vectors);
+  apply_order(density0, order, s.scalars);
   apply_order(pressure, order, s.scalars);
   apply_order(volume, order, s.scalars);
   apply_order(pressure_term, order, s.scalars);
   apply_order(inv_density2, order, s.scalars);
   apply_order(acceleration, order, s.vectors);
   apply_order(position_rate, order, s.vectors);
+  apply_order(density_rate, order, s.scalars);
   apply_order(body_force, order, s.vectors);
   apply_order(stress, order, s.matrices);
   apply_order(surface, order, s.flags);
@@ -47,6 +49,7 @@ template <int Dim>
 std::size_t ParticleStore<Dim>::bytes() const {
   return field_bytes(position) + field_bytes(velocity) + field_bytes(mass) +
          field_bytes(density) + field_bytes(position0) + field_bytes(velocity0) +
+         field_bytes(density0) + field_bytes(density_rate) +
          field_bytes(pressure) + field_bytes(volume) + field_bytes(pressure_term) +
          field_bytes(inv_density2) + field_bytes(acceleration) + field_bytes(position_rate) +
          field_bytes(body_force) + field_bytes(stress) + field_bytes(surface) +

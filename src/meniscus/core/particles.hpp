@@ -40,9 +40,11 @@ struct ParticleStore {
   std::vector<V> velocity;
   std::vector<double> mass;
   std::vector<double> density;
-  // Predictor-corrector state: position and velocity at the start of the step.
+  // Predictor-corrector state: position, velocity (and density, when it is integrated) at the
+  // start of the step.
   std::vector<V> position0;
   std::vector<V> velocity0;
+  std::vector<double> density0;
 
   // Derived each evaluation.
   std::vector<double> pressure;
@@ -51,6 +53,7 @@ struct ParticleStore {
   std::vector<double> inv_density2;    // 1 / rho^2 (Eq 3, viscous term)
   std::vector<V> acceleration;
   std::vector<V> position_rate;   // dx/dt after the XSPH correction (Eq 4)
+  std::vector<double> density_rate;  // d rho / dt (continuity density only)
   std::vector<V> body_force;      // per-particle force per unit volume, N/m^dim (Eq 3, f)
   std::vector<Mat<Dim>> stress;   // viscous stress tensor tau (Eq 6)
 
@@ -76,12 +79,14 @@ struct ParticleStore {
     density.resize(n, 0.0);
     position0.resize(n, V::Zero());
     velocity0.resize(n, V::Zero());
+    density0.resize(n, 0.0);
     pressure.resize(n, 0.0);
     volume.resize(n, 0.0);
     pressure_term.resize(n, 0.0);
     inv_density2.resize(n, 0.0);
     acceleration.resize(n, V::Zero());
     position_rate.resize(n, V::Zero());
+    density_rate.resize(n, 0.0);
     body_force.resize(n, V::Zero());
     stress.resize(n, Mat<Dim>::Zero());
     surface.resize(n, 0);

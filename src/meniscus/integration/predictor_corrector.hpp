@@ -12,10 +12,12 @@
 
 namespace meniscus {
 
+// integrate_density: the density is a state variable too (continuity density), advanced by the
+// same two stages from store.density_rate.
 template <int Dim>
-void predict_half_step(ParticleStore<Dim>& store, double dt);
+void predict_half_step(ParticleStore<Dim>& store, double dt, bool integrate_density = false);
 
 template <int Dim>
-void correct_full_step(ParticleStore<Dim>& store, double dt);
+void correct_full_step(ParticleStore<Dim>& store, double dt, bool integrate_density = false);
 
 }  // namespace meniscus

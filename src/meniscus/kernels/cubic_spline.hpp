@@ -20,6 +20,7 @@ class CubicSpline {
 
   double h() const { return h_; }
   double support_radius() const { return kSupport * h_; }
+  double smoothing_length() const { return h_; }
 
   // W(r, h).
   double value(double r) const {

@@ -8,6 +8,7 @@ struct SphParams {
   double viscosity = 1.0e-3;     // dynamic mu in Eq 6
   double xsph_epsilon = 0.5;     // epsilon in Eq 4
   double smoothing_length = 2.5e-4;
+  bool continuity = false;       // density from the continuity equation instead of Eqs 1-2
 };
 
 }  // namespace meniscus

@@ -3,7 +3,7 @@
 namespace meniscus {
 namespace {
 
-template <int Dim, bool kViscous>
+template <int Dim, bool kViscous, bool kContinuity>
 void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                    const CubicSpline<Dim>& kernel, double epsilon) {
   const std::size_t owned = store.owned;
@@ -16,6 +16,7 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
     if constexpr (kViscous) tau_term_i = store.stress[i] * store.inv_density2[i];
     Vec<Dim> accel = Vec<Dim>::Zero();
     Vec<Dim> xsph = Vec<Dim>::Zero();
+    double density_rate = 0.0;
     for (const std::uint32_t j : cells.neighbours(i)) {
       const Vec<Dim> x_ij = xi - store.position[j];
       const double r = x_ij.norm();
@@ -26,8 +27,11 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
       if constexpr (kViscous) {
         accel += m_j * ((tau_term_i + store.stress[j] * store.inv_density2[j]) * grad_w);
       }
-      xsph += (store.volume[j] * w.value) * (vi - store.velocity[j]);
+      const Vec<Dim> v_ij = vi - store.velocity[j];
+      xsph += (store.volume[j] * w.value) * v_ij;
+      if constexpr (kContinuity) density_rate += m_j * v_ij.dot(grad_w);
     }
+    if constexpr (kContinuity) store.density_rate[i] = density_rate;
     store.acceleration[i] = accel + store.body_force[i] / store.density[i];
     store.position_rate[i] = vi - epsilon * xsph;
   }
@@ -38,10 +42,13 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
 template <int Dim>
 void momentum_and_xsph(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                        const CubicSpline<Dim>& kernel, const SphParams& params) {
+  const double eps = params.xsph_epsilon;
   if (params.viscosity > 0.0) {
-    momentum_pass<Dim, true>(store, cells, kernel, params.xsph_epsilon);
+    params.continuity ? momentum_pass<Dim, true, true>(store, cells, kernel, eps)
+                      : momentum_pass<Dim, true, false>(store, cells, kernel, eps);
   } else {
-    momentum_pass<Dim, false>(store, cells, kernel, params.xsph_epsilon);
+    params.continuity ? momentum_pass<Dim, false, true>(store, cells, kernel, eps)
+                      : momentum_pass<Dim, false, false>(store, cells, kernel, eps);
   }
 }
 

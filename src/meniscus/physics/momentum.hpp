@@ -3,7 +3,10 @@
 //   dv_i/dt = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij
 //             + sum_j m_j (tau_i / rho_i^2 + tau_j / rho_j^2) . grad_i W_ij  +  f_i / rho_i,
 // and Eq (4): the XSPH position rate, dx_i/dt = v_i - eps sum_j (m_j / rho_j) v_ij W_ij.
-// Both are summed in one pass over the neighbours: they read the same pairs.
+// Both are summed in one pass over the neighbours: they read the same pairs. With
+// params.continuity the same pass also sums the continuity equation,
+//   d rho_i / dt = sum_j m_j v_ij . grad_i W_ij,
+// into store.density_rate (the alternative to the summation density of Eqs 1-2).
 #include "meniscus/core/particles.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"
 #include "meniscus/neighbours/cell_list.hpp"

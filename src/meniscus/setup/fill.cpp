@@ -5,8 +5,16 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <numbers>
 #include <optional>
 #include <vector>
+
+#include "meniscus/kernels/cubic_spline.hpp"
+#include "meniscus/neighbours/cell_list.hpp"
+#include "meniscus/physics/density.hpp"
+#include "meniscus/setup/body_fitted.hpp"
+#include "meniscus/setup/rest_masses.hpp"
 
 namespace meniscus {
 namespace {
@@ -205,6 +213,97 @@ void validate_geometry_dim(const Case& c) {
   }
 }
 
+// Laplace pressure of the circle / sphere with the body's area / volume: the pressure a drop of
+// that size holds at equilibrium, sigma (dim - 1) / R.
+template <int Dim>
+double laplace_pressure(const Case& c, const Shape<Dim>& shape) {
+  const double v = shape.volume();
+  const double r = Dim == 2 ? std::sqrt(v / std::numbers::pi)
+                            : std::cbrt(3.0 * v / (4.0 * std::numbers::pi));
+  return c.fluid.surface_tension * (Dim - 1) / r;
+}
+
+// Masses of relaxed bodies solved so that the summation density (Eq 1) is uniform: rho0, or
+// rho0 + p_L / c^2 with initial_pressure = "laplace", so that the drop does not first have to
+// compress itself to hold its Laplace pressure (an acoustic jolt of order p_L / (rho c)).
+template <int Dim>
+void quiet_start(const Case& c, const std::vector<Shape<Dim>>& shapes,
+                 const std::vector<std::size_t>& first, ParticleStore<Dim>& store,
+                 FillReport* report) {
+  const double rho0 = c.fluid.density;
+  const double c2 = c.fluid.sound_speed * c.fluid.sound_speed;
+  const bool tension = c.fluid.surface_tension > 0.0 && c.surface.model != "none";
+  std::vector<double> target(store.size(), rho0);
+  std::vector<std::uint8_t> adjustable(store.size(), 0);
+  bool any = false;
+  for (std::size_t b = 0; b < shapes.size(); ++b) {
+    if (c.bodies[b].fill != "relaxed") continue;
+    any = true;
+    const double p = tension && c.bodies[b].initial_pressure == "laplace"
+                         ? laplace_pressure(c, shapes[b]) : 0.0;
+    for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
+      target[i] = rho0 + p / c2;
+      adjustable[i] = 1;
+    }
+  }
+  // The packing's own density error, for the report: equal masses, particles whose kernel
+  // support lies inside the body (the outer layers are short of neighbours by construction).
+  const double h = c.smoothing_length();
+  std::vector<double> packing;
+  if (report) {
+    packing.resize(store.size());
+    const CubicSpline<Dim> kernel(h);
+    CellList<Dim> cells;
+    cells.build(store.position, store.owned, kernel.support_radius());
+    std::vector<std::uint8_t> flags(store.size(), 0);
+    std::swap(flags, store.surface);
+    DensityWorkspace work;
+    summation_density(store, cells, kernel, packing, work);
+    std::swap(flags, store.surface);
+  }
+  RestMassesResult solved;
+  if (any && c.discretization.density == "continuity") {
+    // The continuity density starts from whatever density it is given: equal masses carrying
+    // the body's volume, at the target density, are a quiet start without a mass solve.
+    for (std::size_t b = 0; b < shapes.size(); ++b) {
+      if (c.bodies[b].fill != "relaxed") continue;
+      const double n = static_cast<double>(first[b + 1] - first[b]);
+      for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
+        store.mass[i] = target[i] * shapes[b].volume() / n;
+        store.density[i] = target[i];
+      }
+    }
+  } else if (any) {
+    solved = set_target_masses(store, h, target, adjustable);
+  }
+  if (!report) return;
+  report->bodies.clear();
+  for (std::size_t b = 0; b < shapes.size(); ++b) {
+    BodyFillReport r;
+    r.layout = c.bodies[b].fill == "relaxed" && shapes[b].kind() == ShapeKind::kEllipsoid
+                   ? "packed" : "lattice";
+    r.particles = first[b + 1] - first[b];
+    r.target_density = target[first[b]];
+    const Shape<Dim> inner(shapes[b].kind(), shapes[b].center(),
+                           (shapes[b].half_extent().array() - 2.0 * h).max(0.0).matrix(), 0.0);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
+      const double m = store.mass[i] / (rho0 * std::pow(c.discretization.spacing, Dim));
+      r.min_mass = std::min(r.min_mass, m);
+      r.max_mass = std::max(r.max_mass, m);
+      r.max_density_error = std::max(r.max_density_error, std::abs(store.density[i] / target[i] - 1.0));
+      if (inner.contains(store.position[i])) {
+        lo = std::min(lo, packing[i] / rho0 - 1.0);
+        hi = std::max(hi, packing[i] / rho0 - 1.0);
+      }
+    }
+    r.packing_error_min = std::isfinite(lo) ? lo : 0.0;
+    r.packing_error_max = std::isfinite(hi) ? hi : 0.0;
+    r.mass_iterations = c.bodies[b].fill == "relaxed" ? solved.iterations : 0;
+    report->bodies.push_back(r);
+  }
+}
+
 }  // namespace
 
 template <int Dim>
@@ -218,6 +317,16 @@ Vec<Dim> lattice_phase(const Shape<Dim>& shape, double dx) {
 }
 
 template <int Dim>
+std::vector<Vec<Dim>> lattice_offsets(const Shape<Dim>& shape, double dx) {
+  std::vector<Vec<Dim>> points;
+  for_each_lattice_point(shape, dx, shape_range(shape, dx), [&](const Vec<Dim>& d) {
+    points.push_back(d);
+    return true;
+  });
+  return points;
+}
+
+template <int Dim>
 std::size_t count_lattice_points(const Shape<Dim>& shape, double dx) {
   std::size_t n = 0;
   for_each_lattice_point(shape, dx, shape_range(shape, dx), [&](const Vec<Dim>&) {
@@ -228,7 +337,7 @@ std::size_t count_lattice_points(const Shape<Dim>& shape, double dx) {
 }
 
 template <int Dim>
-ParticleStore<Dim> fill_bodies(const Case& c) {
+ParticleStore<Dim> fill_bodies(const Case& c, FillReport* report) {
   if (c.dimension != Dim) {
     throw CaseError(
         c.source, "dimension",
@@ -239,15 +348,40 @@ ParticleStore<Dim> fill_bodies(const Case& c) {
   const double mass = rho0 * std::pow(dx, Dim);
   const auto shapes = body_shapes<Dim>(c);
   ParticleStore<Dim> store;
+  std::vector<std::size_t> first(shapes.size() + 1, 0);
+  std::vector<PackingReport> packings(shapes.size());
   for (std::size_t b = 0; b < shapes.size(); ++b) {
     const Vec<Dim> v0 = vec_of<Dim>(c.bodies[b].velocity);
     const auto& omega = c.bodies[b].angular_velocity;
     const auto body_index = static_cast<std::int32_t>(b);
-    for_each_lattice_point(shapes[b], dx, shape_range(shapes[b], dx), [&](const Vec<Dim>& d) {
-      store.add(shapes[b].center() + d, v0 + rotation_velocity<Dim>(omega, d), mass, rho0,
-                body_index);
+    const double s = c.bodies[b].strain_rate;
+    auto add = [&](const Vec<Dim>& d) {
+      Vec<Dim> strain = -0.5 * s * d;
+      if constexpr (Dim == 2) strain.y() = -s * d.y();
+      strain.x() = s * d.x();
+      store.add(shapes[b].center() + d, v0 + rotation_velocity<Dim>(omega, d) + strain, mass,
+                rho0, body_index);
       return true;
-    });
+    };
+    first[b] = store.size();
+    if (c.bodies[b].fill == "relaxed" && shapes[b].kind() == ShapeKind::kEllipsoid) {
+      PackingReport packing;
+      for (const Vec<Dim>& d :
+           relaxed_packing(shapes[b], dx, static_cast<int>(c.relax.packing_sweeps), &packing)) {
+        add(d);
+      }
+      packings[b] = packing;
+    } else {
+      for_each_lattice_point(shapes[b], dx, shape_range(shapes[b], dx), add);
+    }
+  }
+  first[shapes.size()] = store.size();
+  quiet_start(c, shapes, first, store, report);
+  if (report) {
+    for (std::size_t b = 0; b < shapes.size(); ++b) {
+      report->bodies[b].packing_sweeps = packings[b].sweeps;
+      report->bodies[b].packing_last_shift = packings[b].last_max_shift;
+    }
   }
   return store;
 }
@@ -273,11 +407,13 @@ void validate_geometry(const Case& c) {
   }
 }
 
-template ParticleStore<2> fill_bodies<2>(const Case&);
-template ParticleStore<3> fill_bodies<3>(const Case&);
+template ParticleStore<2> fill_bodies<2>(const Case&, FillReport*);
+template ParticleStore<3> fill_bodies<3>(const Case&, FillReport*);
 template Vec<2> lattice_phase<2>(const Shape<2>&, double);
 template Vec<3> lattice_phase<3>(const Shape<3>&, double);
 template std::size_t count_lattice_points<2>(const Shape<2>&, double);
 template std::size_t count_lattice_points<3>(const Shape<3>&, double);
+template std::vector<Vec<2>> lattice_offsets<2>(const Shape<2>&, double);
+template std::vector<Vec<3>> lattice_offsets<3>(const Shape<3>&, double);
 
 }  // namespace meniscus

@@ -10,8 +10,10 @@
 namespace meniscus {
 
 template <int Dim>
-RestMassesResult set_rest_masses(ParticleStore<Dim>& store, double smoothing_length,
-                                 double rest_density, double tolerance, int max_iterations) {
+RestMassesResult set_target_masses(ParticleStore<Dim>& store, double smoothing_length,
+                                   const std::vector<double>& target,
+                                   const std::vector<std::uint8_t>& adjustable, double tolerance,
+                                   int max_iterations) {
   const CubicSpline<Dim> kernel(smoothing_length);
   CellList<Dim> cells;
   cells.build(store.position, store.owned, kernel.support_radius());
@@ -24,14 +26,28 @@ RestMassesResult set_rest_masses(ParticleStore<Dim>& store, double smoothing_len
   for (result.iterations = 1; result.iterations <= max_iterations; ++result.iterations) {
     summation_density(store, cells, kernel, rho, work);
     double worst = 0.0;
-    for (std::size_t i = 0; i < store.owned; ++i)
-      worst = std::max(worst, std::abs(rho[i] / rest_density - 1.0));
+    for (std::size_t i = 0; i < store.owned; ++i) {
+      if (adjustable[i]) worst = std::max(worst, std::abs(rho[i] / target[i] - 1.0));
+    }
     result.max_density_error = worst;
     if (worst <= tolerance) break;
-    for (std::size_t i = 0; i < store.owned; ++i) store.mass[i] *= rest_density / rho[i];
+    for (std::size_t i = 0; i < store.owned; ++i) {
+      if (adjustable[i]) store.mass[i] *= target[i] / rho[i];
+    }
   }
   result.iterations = std::min(result.iterations, max_iterations);
   store.surface = flags;
+  std::copy(rho.begin(), rho.begin() + static_cast<long>(store.owned), store.density.begin());
+  return result;
+}
+
+template <int Dim>
+RestMassesResult set_rest_masses(ParticleStore<Dim>& store, double smoothing_length,
+                                 double rest_density, double tolerance, int max_iterations) {
+  const std::vector<double> target(store.owned, rest_density);
+  const std::vector<std::uint8_t> all(store.owned, 1);
+  RestMassesResult result =
+      set_target_masses(store, smoothing_length, target, all, tolerance, max_iterations);
   std::fill(store.density.begin(), store.density.begin() + static_cast<long>(store.owned),
             rest_density);
   return result;
@@ -39,5 +55,8 @@ RestMassesResult set_rest_masses(ParticleStore<Dim>& store, double smoothing_len
 
 template RestMassesResult set_rest_masses<2>(ParticleStore<2>&, double, double, double, int);
 template RestMassesResult set_rest_masses<3>(ParticleStore<3>&, double, double, double, int);
-
+template RestMassesResult set_target_masses<2>(ParticleStore<2>&, double, const std::vector<double>&,
+                                               const std::vector<std::uint8_t>&, double, int);
+template RestMassesResult set_target_masses<3>(ParticleStore<3>&, double, const std::vector<double>&,
+                                               const std::vector<std::uint8_t>&, double, int);
 }  // namespace meniscus

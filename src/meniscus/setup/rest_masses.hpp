@@ -7,6 +7,9 @@
 //
 // Solved by the multiplicative fixed point m_i <- m_i rho0 / rho_i, which keeps masses positive
 // and converges in a few tens of sweeps on lattices.
+#include <cstdint>
+#include <vector>
+
 #include "meniscus/core/particles.hpp"
 
 namespace meniscus {
@@ -20,5 +23,14 @@ template <int Dim>
 RestMassesResult set_rest_masses(ParticleStore<Dim>& store, double smoothing_length,
                                  double rest_density, double tolerance = 1e-10,
                                  int max_iterations = 500);
+
+// The general form: particle i's summation density is driven to target[i] by scaling the
+// masses of the particles with adjustable[i] != 0 (the others keep theirs). store.density is
+// left at the final summation density.
+template <int Dim>
+RestMassesResult set_target_masses(ParticleStore<Dim>& store, double smoothing_length,
+                                   const std::vector<double>& target,
+                                   const std::vector<std::uint8_t>& adjustable,
+                                   double tolerance = 1e-10, int max_iterations = 500);
 
 }  // namespace meniscus

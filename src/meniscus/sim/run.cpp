@@ -17,6 +17,7 @@
 #include "meniscus/io/summary_json.hpp"
 #include "meniscus/io/vtu_writer.hpp"
 #include "meniscus/setup/fill.hpp"
+#include "meniscus/sim/relax.hpp"
 #include "meniscus/sim/simulation.hpp"
 
 namespace meniscus {
@@ -80,10 +81,53 @@ class Progress {
   Clock::time_point last_{};
 };
 
+void log_fill(const Case& c, const FillReport& fill, const RelaxReport& relax) {
+  for (std::size_t b = 0; b < fill.bodies.size(); ++b) {
+    const BodyFillReport& r = fill.bodies[b];
+    std::fprintf(stderr,
+                 "body[%zu]: %s fill, %zu particles (%s, %d sweeps, last shift %.1e dx), packing "
+                 "density error %+.2e..%+.2e, masses %.4f..%.4f rho0 dx^dim, density error left "
+                 "%.1e\n",
+                 b, c.bodies[b].fill.c_str(), r.particles, r.layout.c_str(), r.packing_sweeps,
+                 r.packing_last_shift / c.discretization.spacing, r.packing_error_min,
+                 r.packing_error_max, r.min_mass, r.max_mass, r.max_density_error);
+  }
+  if (relax.ran) {
+    std::fprintf(stderr,
+                 "relaxation: %ld damped steps (%.3g s), largest speed %.2e -> %.2e m/s, density "
+                 "%.6g..%.6g kg/m^3\n",
+                 relax.steps, relax.simulated_time, relax.initial_max_speed, relax.final_max_speed,
+                 relax.min_density, relax.max_density);
+  }
+}
+
+nlohmann::json fill_json(const Case& c, const FillReport& fill) {
+  nlohmann::json bodies = nlohmann::json::array();
+  for (std::size_t b = 0; b < fill.bodies.size(); ++b) {
+    const BodyFillReport& r = fill.bodies[b];
+    bodies.push_back({{"fill", c.bodies[b].fill},
+                      {"layout", r.layout},
+                      {"particles", r.particles},
+                      {"target_density", r.target_density},
+                      {"packing_sweeps", r.packing_sweeps},
+                      {"packing_last_shift", r.packing_last_shift},
+                      {"packing_density_error_min", r.packing_error_min},
+                      {"packing_density_error_max", r.packing_error_max},
+                      {"min_mass_ratio", r.min_mass},
+                      {"max_mass_ratio", r.max_mass},
+                      {"density_error_after_masses", r.max_density_error},
+                      {"mass_iterations", r.mass_iterations}});
+  }
+  return bodies;
+}
+
 template <int Dim>
 RunResult run(const Case& c, const RunOptions& options) {
   const auto wall_start = Clock::now();
-  ParticleStore<Dim> initial = fill_bodies<Dim>(c);
+  FillReport fill;
+  ParticleStore<Dim> initial = fill_bodies<Dim>(c, &fill);
+  const RelaxReport relax = relax_bodies<Dim>(c, initial);
+  if (options.progress != ProgressMode::kQuiet) log_fill(c, fill, relax);
   const fs::path& dir = options.out_dir;
   make_directory(dir);
   clear_previous_outputs(dir, c.name);
@@ -173,6 +217,14 @@ RunResult run(const Case& c, const RunOptions& options) {
   summary.extra["engine_bytes_per_particle"] =
       static_cast<double>(sim.bytes()) / static_cast<double>(result.particles);
   summary.extra["momentum_drift"] = (last.momentum - first.momentum).norm();
+  summary.extra["initial_state"] = fill_json(c, fill);
+  summary.extra["relaxation"] = {{"ran", relax.ran},
+                                 {"steps", relax.steps},
+                                 {"simulated_time", relax.simulated_time},
+                                 {"initial_max_speed", relax.initial_max_speed},
+                                 {"final_max_speed", relax.final_max_speed},
+                                 {"min_density", relax.min_density},
+                                 {"max_density", relax.max_density}};
   write_summary_json(dir / "summary.json", summary);
   return result;
 }

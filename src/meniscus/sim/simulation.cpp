@@ -9,7 +9,9 @@
 #include "meniscus/physics/density.hpp"
 #include "meniscus/physics/equation_of_state.hpp"
 #include "meniscus/physics/momentum.hpp"
+#include "meniscus/physics/particle_shifting.hpp"
 #include "meniscus/physics/viscous_stress.hpp"
+#include "meniscus/surface/geometry_smoothing.hpp"
 
 namespace meniscus {
 
@@ -22,6 +24,8 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
       store_(std::move(particles)),
       reorder_every_(c.discretization.reorder_every),
       dt_(limits_.dt()) {
+  params_.continuity = c.discretization.density == "continuity";
+  shifting_ = c.discretization.shifting;
   density_next_.resize(store_.size());
   order_.reserve(store_.size());
   shepard_.scheme = c.surface.shepard == "lagged" ? ShepardScheme::kLagged : ShepardScheme::kConverged;
@@ -30,6 +34,12 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
                                    c.surface.reconstruction == "high_order" ? Reconstruction::kHighOrder
                                                                             : Reconstruction::kPaper,
                                    c.smoothing_length()});
+    surface_tension_ = c.fluid.surface_tension;
+    spacing_ = c.discretization.spacing;
+    smoothing_passes_ = static_cast<int>(c.surface.smoothing);
+    spread_force_ = c.surface.force_spread == "kernel";
+    kernel_delta_ = c.surface.delta == "kernel";
+    correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction == "per_piece";
   }
   refresh();
 }
@@ -49,9 +59,15 @@ double Simulation<Dim>::list_radius() const {
 }
 
 template <int Dim>
+void Simulation<Dim>::build_lists() {
+  cells_.build(store_.position, store_.owned, list_radius());
+  // The pieces follow the lists: they change only when drops meet or break up.
+  if (correct_momentum_) pieces_.label(cells_, store_.owned);
+}
+
+template <int Dim>
 void Simulation<Dim>::rebuild_neighbours() {
-  const double radius = list_radius();
-  cells_.build(store_.position, store_.owned, radius);
+  build_lists();
   if (reorder_every_ > 0 && steps_ % reorder_every_ == 0) {
     // Reorder owned particles by cell so that neighbours sit close in memory; ghosts stay last.
     order_.clear();
@@ -59,7 +75,7 @@ void Simulation<Dim>::rebuild_neighbours() {
       if (k < store_.owned) order_.push_back(k);
     }
     store_.permute(order_, permute_scratch_);
-    cells_.build(store_.position, store_.owned, radius);
+    build_lists();
   }
 }
 
@@ -67,10 +83,12 @@ template <int Dim>
 void Simulation<Dim>::evaluate() {
   const std::size_t owned = store_.owned;
   if (surface_) surface_->detect(store_, cells_);
-  summation_density(store_, cells_, kernel_, density_next_, density_work_, shepard_);  // Eqs 1-2
+  if (!params_.continuity) {
+    summation_density(store_, cells_, kernel_, density_next_, density_work_, shepard_);  // Eqs 1-2
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
-    const double rho = density_next_[i];
+    const double rho = params_.continuity ? store_.density[i] : density_next_[i];
     const double p = pressure_from_density(rho, params_.rest_density, params_.sound_speed);  // Eq 5
     store_.density[i] = rho;
     store_.pressure[i] = p;
@@ -80,7 +98,22 @@ void Simulation<Dim>::evaluate() {
     store_.pressure_term[i] = p * store_.inv_density2[i];
   }
   // A domain decomposition exchanges density and pressure of ghosts here.
-  if (surface_) surface_->reconstruct(store_, cells_);
+  if (surface_) {
+    surface_->reconstruct(store_, cells_);
+    smooth_surface_geometry(store_, cells_, kernel_, smoothing_passes_, smooth_curvature_,
+                            smooth_normal_);
+  }
+  if (surface_ && surface_tension_ > 0.0) {
+    if (kernel_delta_) {
+      surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_);
+    } else {
+      surface_tension_force(store_, surface_tension_, spacing_);  // Eq 7
+    }
+    if (correct_momentum_) {
+      removed_net_force_ = remove_net_surface_force(store_, pieces_, piece_force_, piece_volume_);
+    }
+    if (spread_force_) spread_surface_force(store_, cells_, kernel_, spread_scratch_);
+  }
   if (params_.viscosity > 0.0) viscous_stress(store_, cells_, kernel_, params_.viscosity);  // Eq 6
   momentum_and_xsph(store_, cells_, kernel_, params_);  // Eqs 3-4
 }
@@ -92,7 +125,7 @@ void Simulation<Dim>::step(double until) {
   if (time_ + dt * (1.0 + 1e-9) >= until) dt = until - time_;
   if (!(dt > 0.0)) return;
 
-  predict_half_step(store_, dt);
+  predict_half_step(store_, dt, params_.continuity);
   // The lists were built at the start of the step; they stay exact while every particle is
   // within half the skin of where it was.
   double max_move2 = 0.0;
@@ -103,14 +136,18 @@ void Simulation<Dim>::step(double until) {
   }
   const double allowed = 0.5 * (list_radius() - list_radius() / (1.0 + kSkin));
   if (max_move2 > allowed * allowed) {
-    cells_.build(store_.position, store_.owned, list_radius());
+    build_lists();
     ++skin_rebuilds_;
   }
   evaluate();
-  correct_full_step(store_, dt);
+  correct_full_step(store_, dt, params_.continuity);
   time_ += dt;
   ++steps_;
   rebuild_neighbours();
+  if (shifting_ > 0.0) {
+    shift_particles(store_, cells_, kernel_, shifting_, shift_);
+    build_lists();
+  }
   evaluate();
   check_finite("step");
 }

@@ -8,10 +8,12 @@
 //   3. pressure from the equation of state (Eq 5);
 //   4. interface reconstruction: outward normal and curvature of surface particles;
 //   5. viscous stress tensor (Eq 6);
-//   6. body force per unit volume (surface tension arrives here; zero until then);
+//   6. surface-tension force per unit volume on surface particles (Eq 7), with each connected
+//      piece's net force removed ([surface] momentum_correction = "per_piece");
 //   7. momentum and XSPH position rate (Eqs 3-4).
-// Detection runs at every evaluation, the predicted state's included, because the surface
-// flags decide the density of Eq 2 there.
+// Detection and reconstruction run at every evaluation, the predictor's included: the surface
+// flags decide the density of Eq 2 there, and the corrector is second order only if the force
+// it averages in is the force of the predicted geometry, not a copy of the old one.
 // Neighbour lists are rebuilt once per step with a skin, so that they stay exact for the
 // predicted state as long as no particle moves more than half the skin (checked each step).
 #include <cstddef>
@@ -27,6 +29,7 @@
 #include "meniscus/neighbours/cell_list.hpp"
 #include "meniscus/physics/density.hpp"
 #include "meniscus/physics/fluid_params.hpp"
+#include "meniscus/physics/surface_force.hpp"
 #include "meniscus/sim/diagnostics.hpp"
 #include "meniscus/surface/free_surface.hpp"
 
@@ -74,11 +77,17 @@ class Simulation {
   // Predictor steps that moved a particle farther than the skin allows and rebuilt the lists.
   long skin_rebuilds() const { return skin_rebuilds_; }
 
+  // Largest net surface force of a connected piece before the correction (N in 3D, N/m in 2D),
+  // at the last evaluation; 0 with the correction off.
+  double removed_net_force() const { return removed_net_force_; }
+  const ConnectedPieces& pieces() const { return pieces_; }
+
   // Bytes held by particles and neighbour lists.
   std::size_t bytes() const;
 
  private:
   void rebuild_neighbours();
+  void build_lists();
   void evaluate();
   void check_finite(const char* stage) const;
   double list_radius() const;
@@ -94,6 +103,21 @@ class Simulation {
   DensityWorkspace density_work_;
   ShepardControl shepard_;
   std::optional<FreeSurface<Dim>> surface_;
+  double surface_tension_ = 0.0;
+  double spacing_ = 0.0;
+  bool correct_momentum_ = false;
+  ConnectedPieces pieces_;
+  std::vector<Vec<Dim>> piece_force_;
+  std::vector<double> piece_volume_;
+  double removed_net_force_ = 0.0;
+  int smoothing_passes_ = 0;
+  bool spread_force_ = false;
+  bool kernel_delta_ = false;
+  std::vector<Vec<Dim>> spread_scratch_;
+  double shifting_ = 0.0;
+  std::vector<Vec<Dim>> shift_;
+  std::vector<double> smooth_curvature_;
+  std::vector<Vec<Dim>> smooth_normal_;
   std::vector<std::size_t> order_;
   int reorder_every_ = 0;
   double time_ = 0.0;

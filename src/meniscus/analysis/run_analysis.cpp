@@ -1,0 +1,311 @@
+#include "meniscus/analysis/run_analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "meniscus/analysis/theory.hpp"
+#include "meniscus/case/case_reader.hpp"
+#include "meniscus/io/atomic_file.hpp"
+
+namespace meniscus {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kAxes[] = {"x", "y", "z"};
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(trim(line.substr(start, comma - start)));
+    if (comma == std::string_view::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+// The lines of the text with their 1-based numbers; `complete` false for a last line without
+// its newline.
+struct Line {
+  std::size_t number;
+  std::string_view text;
+  bool complete;
+};
+
+std::vector<Line> lines_of(std::string_view text) {
+  std::vector<Line> lines;
+  std::size_t number = 1;
+  for (std::size_t start = 0; start < text.size(); ++number) {
+    const std::size_t end = text.find('\n', start);
+    const bool complete = end != std::string_view::npos;
+    lines.push_back({number, text.substr(start, (complete ? end : text.size()) - start), complete});
+    start = complete ? end + 1 : text.size();
+  }
+  return lines;
+}
+
+template <typename... Args>
+DiagnosticsFormatError format_error(const fs::path& file, fmt::format_string<Args...> what,
+                                    Args&&... args) {
+  return DiagnosticsFormatError(file.string() + ": " +
+                                fmt::format(what, std::forward<Args>(args)...));
+}
+
+// A vector quantity from its per-axis columns (prefix_x, prefix_y[, prefix_z]).
+std::vector<const std::vector<double>*> axis_columns(const DiagnosticsTable& t,
+                                                     const std::string& prefix, int dim) {
+  std::vector<const std::vector<double>*> cols;
+  for (int d = 0; d < dim; ++d) cols.push_back(&t.column(prefix + "_" + kAxes[d]));
+  return cols;
+}
+
+Eigen::Vector3d row_vector(const std::vector<const std::vector<double>*>& cols, std::size_t row) {
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  for (std::size_t d = 0; d < cols.size(); ++d) v[static_cast<Eigen::Index>(d)] = (*cols[d])[row];
+  return v;
+}
+
+// max over rows of |v(row) - v(0)|.
+double max_change(const std::vector<const std::vector<double>*>& cols, std::size_t rows) {
+  double worst = 0.0;
+  const Eigen::Vector3d first = row_vector(cols, 0);
+  for (std::size_t r = 0; r < rows; ++r)
+    worst = std::max(worst, (row_vector(cols, r) - first).norm());
+  return worst;
+}
+
+// max over rows of |x / x0 - 1|.
+double max_relative_change(const std::vector<double>& x) {
+  double worst = 0.0;
+  for (const double v : x) worst = std::max(worst, std::abs(v / x.front() - 1.0));
+  return worst;
+}
+
+void fit_window(const DiagnosticsTable& t, const AnalysisOptions& o, RunAnalysis& a) {
+  const auto& time = t.column("time");
+  const auto& xx = t.column("moment_xx");
+  const auto& yy = t.column("moment_yy");
+  std::vector<double> ts, signal;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (time[r] < o.from || time[r] > o.to) continue;
+    ts.push_back(time[r]);
+    signal.push_back(xx[r] - yy[r]);
+  }
+  a.window_samples = ts.size();
+  a.window_from = ts.empty() ? kNaN : ts.front();
+  a.window_to = ts.empty() ? kNaN : ts.back();
+  if (ts.empty()) {
+    a.fit_error = fmt::format("no samples in the window [{}, {}] s", o.from, o.to);
+    return;
+  }
+  try {
+    a.fit = fit_damped_cosine(ts, signal);
+    if (!a.fit->converged) a.notes.push_back("the damped fit stopped before converging");
+  } catch (const std::invalid_argument& e) {
+    a.fit_error = e.what();
+  }
+}
+
+}  // namespace
+
+bool DiagnosticsTable::has(std::string_view name) const {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+const std::vector<double>& DiagnosticsTable::column(std::string_view name) const {
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw format_error(file, "column '{}': missing from the header", name);
+  return columns[static_cast<std::size_t>(it - names.begin())];
+}
+
+DiagnosticsTable parse_diagnostics_csv(std::string_view text, const fs::path& file) {
+  DiagnosticsTable t;
+  t.file = file;
+  std::vector<Line> lines = lines_of(text);
+  while (!lines.empty() && trim(lines.back().text).empty()) lines.pop_back();
+  if (lines.empty() || trim(lines.front().text).empty())
+    throw format_error(file, "line 1: no header");
+  for (const auto name : split_fields(lines.front().text)) t.names.emplace_back(name);
+  const std::size_t width = t.names.size();
+  t.columns.assign(width, {});
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const Line& line = lines[k];
+    const auto fields = split_fields(line.text);
+    const bool last = k + 1 == lines.size();
+    if (last && (!line.complete || fields.size() < width)) {
+      t.notes.push_back(fmt::format("{}: line {}: partial last line ignored ({} of {} fields{})",
+                                    file.string(), line.number, fields.size(), width,
+                                    line.complete ? "" : ", no newline"));
+      break;
+    }
+    if (fields.size() != width) {
+      throw format_error(file, "line {}: {} fields, expected {}", line.number, fields.size(),
+                         width);
+    }
+    for (std::size_t c = 0; c < width; ++c) {
+      double v = 0.0;
+      const auto [end, ec] =
+          std::from_chars(fields[c].data(), fields[c].data() + fields[c].size(), v);
+      if (ec != std::errc() || end != fields[c].data() + fields[c].size() || fields[c].empty()) {
+        throw format_error(file, "line {}: column '{}': `{}` is not a number", line.number,
+                           t.names[c], fields[c]);
+      }
+      t.columns[c].push_back(v);
+    }
+  }
+  return t;
+}
+
+DiagnosticsTable read_diagnostics_csv(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw IoError(file, std::strerror(errno), "read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw IoError(file, "read error", "read");
+  return parse_diagnostics_csv(text.str(), file);
+}
+
+double RunAnalysis::omega() const { return fit ? fit->omega : kNaN; }
+
+double RunAnalysis::rel_error() const {
+  return omega_theory > 0.0 ? (omega() - omega_theory) / omega_theory : kNaN;
+}
+
+RunAnalysis analyze_diagnostics(const DiagnosticsTable& t, const Case& c,
+                                const AnalysisOptions& o) {
+  const int dim = c.dimension;
+  if (t.rows() == 0) throw format_error(t.file, "no data rows");
+  RunAnalysis a;
+  a.dimension = dim;
+  a.mode = o.mode;
+  a.density = c.fluid.density;
+  a.viscosity = c.fluid.viscosity;
+  a.surface_tension = c.fluid.surface_tension;
+  a.spacing = c.discretization.spacing;
+  a.notes = t.notes;
+  const std::size_t rows = t.rows();
+  const auto& time = t.column("time");
+  a.rows = rows;
+  a.start_time = time.front();
+  a.end_time = time.back();
+
+  const auto& volume = t.column("volume");
+  try {
+    a.radius = equivalent_radius(dim, volume.front());
+    a.radius_from_mass = equivalent_radius(dim, t.column("mass").front() / a.density);
+    a.omega_theory = rayleigh_frequency(dim, o.mode, a.surface_tension, a.density, a.radius);
+    a.damping_rate_theory = lamb_damping_rate(dim, o.mode, a.viscosity / a.density, a.radius);
+  } catch (const std::invalid_argument& e) {
+    a.radius = a.radius_from_mass = a.omega_theory = a.damping_rate_theory = kNaN;
+    a.notes.push_back(fmt::format("no theory: {}", e.what()));
+  }
+  fit_window(t, o, a);
+
+  const auto extent = axis_columns(t, "extent", dim);
+  a.max_aspect_ratio = kNaN;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const Eigen::Vector3d e = row_vector(extent, r);
+    const double lo = e.head(dim).minCoeff(), hi = e.head(dim).maxCoeff();
+    if (!(lo > 0.0)) continue;
+    if (!(hi / lo <= a.max_aspect_ratio)) {  // also takes the first drawable row (NaN so far)
+      a.max_aspect_ratio = hi / lo;
+      a.max_aspect_ratio_time = time[r];
+    }
+  }
+  if (std::isnan(a.max_aspect_ratio)) a.max_aspect_ratio_time = kNaN;
+
+  const auto& mass = t.column("mass");
+  a.mass_drift = max_relative_change(mass);
+  a.volume_drift = max_relative_change(volume);
+  const auto& speed = t.column("max_speed");
+  a.momentum_drift = max_change(axis_columns(t, "momentum", dim), rows);
+  const double momentum_scale = mass.front() * *std::max_element(speed.begin(), speed.end());
+  a.momentum_drift_relative = momentum_scale > 0.0 ? a.momentum_drift / momentum_scale : kNaN;
+  const auto angular = dim == 2
+                           ? std::vector<const std::vector<double>*>{&t.column("angular_momentum")}
+                           : axis_columns(t, "angular_momentum", 3);
+  a.angular_momentum_drift = max_change(angular, rows);
+  const double l0 = row_vector(angular, 0).norm();
+  a.angular_momentum_drift_relative = l0 > 0.0 ? a.angular_momentum_drift / l0 : kNaN;
+  a.centroid_drift = max_change(axis_columns(t, "centroid", dim), rows);
+  return a;
+}
+
+RunAnalysis analyze_run(const fs::path& dir, const AnalysisOptions& options) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw IoError(dir, fs::exists(dir, ec) ? "not a folder" : "no such folder", "read");
+  const fs::path case_file = dir / "case.toml";
+  if (!fs::is_regular_file(case_file, ec)) {
+    throw IoError(case_file, fs::exists(case_file, ec) ? "not a file" : "no such file", "read");
+  }
+  const Case c = read_case_file(case_file);
+  return analyze_diagnostics(read_diagnostics_csv(dir / "diagnostics.csv"), c, options);
+}
+
+nlohmann::json analysis_json(const RunAnalysis& a) {
+  const auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  const auto fitted = [&](double DampedFit::*field) {
+    return a.fit ? num((*a.fit).*field) : nlohmann::json(nullptr);
+  };
+  nlohmann::json j;
+  j["dimension"] = a.dimension;
+  j["mode"] = a.mode;
+  j["density"] = num(a.density);
+  j["viscosity"] = num(a.viscosity);
+  j["surface_tension"] = num(a.surface_tension);
+  j["spacing"] = num(a.spacing);
+  j["rows"] = a.rows;
+  j["start_time"] = num(a.start_time);
+  j["end_time"] = num(a.end_time);
+  j["window"] = {num(a.window_from), num(a.window_to)};
+  j["samples"] = a.window_samples;
+  j["radius"] = num(a.radius);
+  j["radius_from_mass"] = num(a.radius_from_mass);
+  j["omega"] = fitted(&DampedFit::omega);
+  j["omega_uncertainty"] = fitted(&DampedFit::omega_sigma);
+  j["omega_theory"] = num(a.omega_theory);
+  j["rel_error"] = num(a.rel_error());
+  j["rel_error_abs"] = num(std::abs(a.rel_error()));
+  j["damping_rate"] = fitted(&DampedFit::gamma);
+  j["damping_rate_uncertainty"] = fitted(&DampedFit::gamma_sigma);
+  j["damping_rate_theory"] = num(a.damping_rate_theory);
+  j["amplitude"] = fitted(&DampedFit::amplitude);
+  j["amplitude_uncertainty"] = fitted(&DampedFit::amplitude_sigma);
+  j["phase"] = fitted(&DampedFit::phase);
+  j["offset"] = fitted(&DampedFit::offset);
+  j["periods"] = fitted(&DampedFit::periods);
+  j["fit_rms_relative"] = fitted(&DampedFit::rms_relative);
+  j["fit_converged"] = a.fit ? nlohmann::json(a.fit->converged) : nlohmann::json(nullptr);
+  j["fit_error"] = a.fit ? nlohmann::json(nullptr) : nlohmann::json(a.fit_error);
+  j["max_aspect_ratio"] = num(a.max_aspect_ratio);
+  j["max_aspect_ratio_time"] = num(a.max_aspect_ratio_time);
+  j["mass_drift"] = num(a.mass_drift);
+  j["volume_drift"] = num(a.volume_drift);
+  j["momentum_drift"] = num(a.momentum_drift);
+  j["momentum_drift_relative"] = num(a.momentum_drift_relative);
+  j["angular_momentum_drift"] = num(a.angular_momentum_drift);
+  j["angular_momentum_drift_relative"] = num(a.angular_momentum_drift_relative);
+  j["centroid_drift"] = num(a.centroid_drift);
+  j["notes"] = a.notes;
+  return j;
+}
+
+}  // namespace meniscus

@@ -1,0 +1,102 @@
+#pragma once
+// Scoring a folder written by `meniscus run` (DIR/diagnostics.csv and DIR/case.toml): frequency
+// and damping of the shape oscillation against theory (theory.hpp), the largest aspect ratio,
+// and the drift of mass, volume, momentum, angular momentum and centroid. Works on a partial
+// record too (a run still going, or one that stopped).
+//
+// The signal is moment_xx - moment_yy, the signature of mode 2 (an ellipse stretched along x
+// or y); the mode option only chooses the theory it is compared with.
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "meniscus/analysis/damped_fit.hpp"
+#include "meniscus/case/case.hpp"
+
+namespace meniscus {
+
+// A malformed diagnostics.csv; the message names the file, the line or column, and the reason
+// ("out/diagnostics.csv: line 12: 3 fields, expected 25"). Bad input, like a CaseError.
+class DiagnosticsFormatError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// diagnostics.csv by column, columns found by their header name.
+struct DiagnosticsTable {
+  std::filesystem::path file;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;  // columns[c][row], in the order of `names`
+  std::vector<std::string> notes;            // e.g. a partial last line that was dropped
+
+  std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+  bool has(std::string_view name) const;
+  // DiagnosticsFormatError naming the column and the file when there is no such column.
+  const std::vector<double>& column(std::string_view name) const;
+};
+
+// Parses the text of a diagnostics.csv (`file` names it in messages). A last line without its
+// newline or with too few fields is what an interrupted writer leaves: it is dropped with a
+// note. Any other short, long or non-numeric row, or a missing header, is a
+// DiagnosticsFormatError.
+DiagnosticsTable parse_diagnostics_csv(std::string_view text, const std::filesystem::path& file);
+// The same from the file; IoError when it cannot be read.
+DiagnosticsTable read_diagnostics_csv(const std::filesystem::path& file);
+
+struct AnalysisOptions {
+  double from = -std::numeric_limits<double>::infinity();  // the fitted window, s
+  double to = std::numeric_limits<double>::infinity();
+  int mode = 2;  // the theory's mode number n
+};
+
+struct RunAnalysis {
+  // The case.
+  int dimension = 2;
+  int mode = 2;
+  double density = 0.0, viscosity = 0.0, surface_tension = 0.0, spacing = 0.0;  // SI; mu dynamic
+  // The record.
+  std::size_t rows = 0;
+  double start_time = 0.0, end_time = 0.0;
+  double window_from = 0.0, window_to = 0.0;  // the samples fitted (NaN when none)
+  std::size_t window_samples = 0;
+  // The oscillation; `fit` is empty when the fit could not be done, and fit_error says why.
+  double radius = 0.0;            // equivalent radius of the first row's volume, m (the theory's R)
+  double radius_from_mass = 0.0;  // that of M0 / rho0, for comparison
+  double omega_theory = 0.0, damping_rate_theory = 0.0;
+  std::optional<DampedFit> fit;
+  std::string fit_error;
+  // Shape and conservation over the whole record.
+  double max_aspect_ratio = 0.0;         // largest extent / smallest extent, max over rows
+  double max_aspect_ratio_time = 0.0;    // s
+  double mass_drift = 0.0;               // max |M / M0 - 1|
+  double volume_drift = 0.0;             // max |V / V0 - 1|
+  double momentum_drift = 0.0;           // max |P - P0|, kg m/s
+  double momentum_drift_relative = 0.0;  // by M0 times the largest max_speed (NaN if never moving)
+  double angular_momentum_drift = 0.0;   // max |L - L0|, kg m^2/s (per unit depth in 2D)
+  double angular_momentum_drift_relative = 0.0;  // by |L0|; NaN when L0 = 0
+  double centroid_drift = 0.0;                   // max |c - c0|, m
+  std::vector<std::string> notes;
+
+  double omega() const;      // NaN without a fit
+  double rel_error() const;  // (omega - omega_theory) / omega_theory, signed; NaN without
+};
+
+// The analysis of a table read from a run of case `c`. DiagnosticsFormatError for a missing
+// column or an empty table.
+RunAnalysis analyze_diagnostics(const DiagnosticsTable& table, const Case& c,
+                                const AnalysisOptions& options = {});
+
+// The analysis of a run folder. IoError when the folder, its case.toml or its diagnostics.csv
+// is missing or unreadable; CaseError for a bad case.toml; DiagnosticsFormatError for a bad CSV.
+RunAnalysis analyze_run(const std::filesystem::path& dir, const AnalysisOptions& options = {});
+
+// One object with every value (non-finite and missing values as null, "fit_error" a string
+// or null).
+nlohmann::json analysis_json(const RunAnalysis& a);
+
+}  // namespace meniscus

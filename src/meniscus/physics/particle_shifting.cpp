@@ -1,0 +1,51 @@
+#include "meniscus/physics/particle_shifting.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace meniscus {
+
+template <int Dim>
+double shift_particles(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                       const CubicSpline<Dim>& kernel, double coefficient,
+                       std::vector<Vec<Dim>>& shift) {
+  const std::size_t owned = store.owned;
+  shift.resize(owned);
+  const double h = kernel.smoothing_length();
+  const double scale = coefficient * h * h;
+  const double support = kernel.support_radius();
+  double largest2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : largest2)
+  for (std::size_t i = 0; i < owned; ++i) {
+    const Vec<Dim> xi = store.position[i];
+    Vec<Dim> grad_c = Vec<Dim>::Zero();
+    Vec<Dim> surface_normal = Vec<Dim>::Zero();
+    for (const std::uint32_t j : cells.neighbours(i)) {
+      const Vec<Dim> x_ij = xi - store.position[j];
+      const double r = x_ij.norm();
+      if (r >= support) continue;
+      const auto w = kernel.value_and_derivative_over_r(r);
+      grad_c += (store.volume[j] * w.derivative_over_r) * x_ij;
+      if (store.surface[j]) surface_normal += w.value * store.normal[j];
+    }
+    if (store.surface[i]) surface_normal = store.normal[i];
+    Vec<Dim> dr = -scale * grad_c;
+    const double len = surface_normal.norm();
+    if (len > 0.0) {
+      const Vec<Dim> n = surface_normal / len;
+      dr -= dr.dot(n) * n;  // along the surface only
+    }
+    shift[i] = dr;
+    largest2 = std::max(largest2, dr.squaredNorm());
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) store.position[i] += shift[i];
+  return std::sqrt(largest2);
+}
+
+template double shift_particles<2>(ParticleStore<2>&, const CellList<2>&, const CubicSpline<2>&,
+                                   double, std::vector<Vec<2>>&);
+template double shift_particles<3>(ParticleStore<3>&, const CellList<3>&, const CubicSpline<3>&,
+                                   double, std::vector<Vec<3>>&);
+
+}  // namespace meniscus

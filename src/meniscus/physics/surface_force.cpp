@@ -1,0 +1,154 @@
+#include "meniscus/physics/surface_force.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace meniscus {
+
+template <int Dim>
+void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing) {
+  const std::size_t owned = store.owned;
+  const double patch = std::pow(spacing, Dim - 1);  // interface area per surface particle
+  const double scale = -surface_tension * patch;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    store.body_force[i] = store.surface[i]
+                              ? Vec<Dim>(scale / store.volume[i] * store.curvature[i] * store.normal[i])
+                              : Vec<Dim>::Zero();
+  }
+}
+
+template <int Dim>
+void spread_surface_force(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                          const CubicSpline<Dim>& kernel, std::vector<Vec<Dim>>& shared) {
+  const std::size_t owned = store.owned;
+  shared.resize(store.size());
+  const double support = kernel.support_radius();
+  const double w0 = kernel.value(0.0);
+  // F_i / S_i for surface particles, zero elsewhere.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store.surface[i]) {
+      shared[i] = Vec<Dim>::Zero();
+      continue;
+    }
+    double s = store.volume[i] * w0;
+    for (const std::uint32_t j : cells.neighbours(i)) {
+      const double r = (store.position[i] - store.position[j]).norm();
+      if (r < support) s += store.volume[j] * kernel.value(r);
+    }
+    shared[i] = (store.volume[i] / s) * store.body_force[i];
+  }
+  // A domain decomposition exchanges `shared` of ghosts here.
+#pragma omp parallel for schedule(static)
+  for (std::size_t j = 0; j < owned; ++j) {
+    Vec<Dim> f = w0 * shared[j];
+    for (const std::uint32_t i : cells.neighbours(j)) {
+      if (!store.surface[i]) continue;
+      const double r = (store.position[i] - store.position[j]).norm();
+      if (r < support) f += kernel.value(r) * shared[i];
+    }
+    store.body_force[j] = f;
+  }
+}
+
+template <int Dim>
+void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                                        const CubicSpline<Dim>& kernel, double surface_tension) {
+  const std::size_t owned = store.owned;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store.surface[i]) {
+      store.body_force[i] = Vec<Dim>::Zero();
+      continue;
+    }
+    Vec<Dim> grad = Vec<Dim>::Zero();
+    for (const std::uint32_t j : cells.neighbours(i)) {
+      const Vec<Dim> x_ij = store.position[i] - store.position[j];
+      grad += (store.volume[j] * kernel.derivative_over_r(x_ij.norm())) * x_ij;
+    }
+    const double delta = std::max(0.0, 2.0 * store.normal[i].dot(grad));
+    store.body_force[i] = (-surface_tension * delta * store.curvature[i]) * store.normal[i];
+  }
+}
+
+std::uint32_t ConnectedPieces::find(std::uint32_t i) {
+  while (parent_[i] != i) {
+    parent_[i] = parent_[parent_[i]];  // path halving
+    i = parent_[i];
+  }
+  return i;
+}
+
+template <int Dim>
+void ConnectedPieces::label(const CellList<Dim>& cells, std::size_t owned) {
+  parent_.resize(owned);
+  piece_.resize(owned);
+  root_piece_.resize(owned);
+  std::iota(parent_.begin(), parent_.end(), 0u);
+  for (std::size_t i = 0; i < owned; ++i) {
+    for (const std::uint32_t j : cells.neighbours(i)) {
+      if (j >= owned || j < i) continue;  // each owned pair once; ghosts belong to other ranks
+      const std::uint32_t a = find(static_cast<std::uint32_t>(i));
+      const std::uint32_t b = find(j);
+      // The smaller index becomes the root, so a piece's root is its smallest particle index.
+      if (a < b) {
+        parent_[b] = a;
+      } else if (b < a) {
+        parent_[a] = b;
+      }
+    }
+  }
+  count_ = 0;
+  for (std::size_t i = 0; i < owned; ++i) {
+    const std::uint32_t r = find(static_cast<std::uint32_t>(i));
+    if (r == i) root_piece_[i] = static_cast<std::uint32_t>(count_++);
+    piece_[i] = root_piece_[r];
+  }
+}
+
+template <int Dim>
+double remove_net_surface_force(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
+                                std::vector<Vec<Dim>>& net_force,
+                                std::vector<double>& surface_volume) {
+  const std::size_t owned = store.owned;
+  net_force.assign(pieces.count(), Vec<Dim>::Zero());
+  surface_volume.assign(pieces.count(), 0.0);
+  // Serial: the sums must not depend on the thread count (bitwise-reproducible runs).
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store.surface[i]) continue;
+    const std::uint32_t p = pieces.piece(i);
+    net_force[p] += store.volume[i] * store.body_force[i];
+    surface_volume[p] += store.volume[i];
+  }
+  double largest = 0.0;
+  for (std::size_t p = 0; p < net_force.size(); ++p) {
+    largest = std::max(largest, net_force[p].norm());
+    if (surface_volume[p] > 0.0) net_force[p] /= surface_volume[p];  // now per unit volume
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (store.surface[i]) store.body_force[i] -= net_force[pieces.piece(i)];
+  }
+  return largest;
+}
+
+template void surface_tension_force<2>(ParticleStore<2>&, double, double);
+template void surface_tension_force<3>(ParticleStore<3>&, double, double);
+template void surface_tension_force_kernel_delta<2>(ParticleStore<2>&, const CellList<2>&,
+                                                    const CubicSpline<2>&, double);
+template void surface_tension_force_kernel_delta<3>(ParticleStore<3>&, const CellList<3>&,
+                                                    const CubicSpline<3>&, double);
+template void spread_surface_force<2>(ParticleStore<2>&, const CellList<2>&,
+                                      const CubicSpline<2>&, std::vector<Vec<2>>&);
+template void spread_surface_force<3>(ParticleStore<3>&, const CellList<3>&,
+                                      const CubicSpline<3>&, std::vector<Vec<3>>&);
+template void ConnectedPieces::label<2>(const CellList<2>&, std::size_t);
+template void ConnectedPieces::label<3>(const CellList<3>&, std::size_t);
+template double remove_net_surface_force<2>(ParticleStore<2>&, const ConnectedPieces&,
+                                            std::vector<Vec<2>>&, std::vector<double>&);
+template double remove_net_surface_force<3>(ParticleStore<3>&, const ConnectedPieces&,
+                                            std::vector<Vec<3>>&, std::vector<double>&);
+
+}  // namespace meniscus

@@ -1,0 +1,84 @@
+#pragma once
+// Eq (7): the surface-tension force per unit volume on surface particles only,
+//   f_i = sigma kappa_i n_paper / dx   (the delta function of the interface taken as 1 / dx),
+// with kappa the total curvature (NOTES.md) and n_paper toward the centre of curvature. The
+// store holds the outward normal and a curvature signed positive where the surface is convex,
+// so the same force is -sigma kappa_i n_i / dx with no case split (free_surface.hpp).
+//
+// The paper's particles all have volume dx^dim, so its 1 / dx is a patch of interface dx^(dim-1)
+// per particle volume dx^dim. The quiet start gives particles their own masses (fill.hpp), and
+// a surface particle's volume V_i = m_i / rho_i is then not dx^dim (up to ~30 % more on the
+// rim). Applied per unit volume as printed, Eq 7 would make the force per particle, and so the
+// Laplace pressure, scale with V_i. We keep the paper's force per particle instead,
+//   f_i = -sigma kappa_i n_i dx^(dim-1) / V_i,
+// which is Eq 7 exactly when V_i = dx^dim (the lattice fill) and gives the Laplace pressure
+// sigma kappa whatever the masses.
+#include <cstdint>
+#include <vector>
+
+#include "meniscus/core/particles.hpp"
+#include "meniscus/kernels/cubic_spline.hpp"
+#include "meniscus/neighbours/cell_list.hpp"
+
+namespace meniscus {
+
+// Writes store.body_force for the owned particles: Eq 7 on surface particles, zero elsewhere.
+// Reads store.volume (set by the density stage).
+template <int Dim>
+void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing);
+
+// Eq 7 with the delta function the scheme itself implies ([surface] delta = "kernel"). A
+// surface particle in fluid of pressure p is pushed outward by the symmetric pressure term of
+// Eq 3 through its truncated kernel, 2 p G_i per unit volume with G_i = n_i . sum_j V_j
+// grad_i W_ij; the surface force balances that push at p = sigma kappa (the Laplace pressure)
+// only if delta_i = 2 G_i. With delta = 1/dx the balance sits at p = sigma kappa / (2 G dx),
+// about 25 % high for the cubic spline at h = dx (docs/validation.md). So
+//   f_i = -sigma kappa_i n_i 2 G_i.
+template <int Dim>
+void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                                        const CubicSpline<Dim>& kernel, double surface_tension);
+
+// The force spread over the kernel ([surface] force_spread = "kernel"), the "smoothed version"
+// the paper's conclusion calls for: Eq 7 on one layer is a discontinuity that the truncated
+// kernel sums of the pressure cannot balance particle by particle. Each surface particle's force
+// F_i = V_i f_i is shared among the particles within its support (itself included) in
+// proportion to V_j W_ij, so particle j gets, per unit volume,
+//   f_j = sum_{i surface} F_i W_ij / S_i,   S_i = sum_k V_k W_ik.
+// The total force of each surface particle is kept exactly (sum_j V_j W_ij / S_i = 1), so the
+// Laplace pressure and the momentum correction are unchanged. Computed as a gather (no write
+// conflicts, thread-count independent). `shared` is scratch; store.body_force is read as the
+// surface-layer force and overwritten.
+template <int Dim>
+void spread_surface_force(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                          const CubicSpline<Dim>& kernel, std::vector<Vec<Dim>>& shared);
+
+// Connected pieces of fluid: two particles belong to the same piece when they are neighbours
+// in the lists. Union-find over the pairs, run serially so that the labels (the smallest index
+// of each piece) and every per-piece sum are independent of the thread count.
+class ConnectedPieces {
+ public:
+  template <int Dim>
+  void label(const CellList<Dim>& cells, std::size_t owned);
+  // Piece of particle i, in [0, count()).
+  std::uint32_t piece(std::size_t i) const { return piece_[i]; }
+  std::size_t count() const { return count_; }
+
+ private:
+  std::uint32_t find(std::uint32_t i);
+  std::vector<std::uint32_t> parent_;
+  std::vector<std::uint32_t> piece_;
+  std::vector<std::uint32_t> root_piece_;
+  std::size_t count_ = 0;
+};
+
+// The conservative correction of the paper's force, which is not pairwise: the discrete sum of
+// Eq 7 over a closed surface is not exactly zero, so an isolated drop would accelerate. Each
+// connected piece's net surface force, sum_i V_i f_i with V_i = m_i / rho_i (what the momentum
+// equation applies), is removed as a uniform force per unit volume over that piece's surface
+// particles. Linear momentum is then conserved to round-off. Returns the largest net force
+// removed (N in 3D, N/m in 2D), for diagnostics.
+template <int Dim>
+double remove_net_surface_force(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
+                                std::vector<Vec<Dim>>& net_force, std::vector<double>& surface_volume);
+
+}  // namespace meniscus

@@ -1,0 +1,78 @@
+#include "meniscus/sim/relax.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "meniscus/setup/shapes.hpp"
+#include "meniscus/sim/simulation.hpp"
+
+namespace meniscus {
+
+template <int Dim>
+RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
+  RelaxReport report;
+  if (!(c.fluid.surface_tension > 0.0) || c.surface.model == "none" || c.relax.steps == 0) {
+    return report;
+  }
+  const double dx = c.discretization.spacing;
+  // Which bodies relax, and the stretch from their sphere onto their shape.
+  std::vector<char> relaxes(c.bodies.size(), 0);
+  std::vector<Vec<Dim>> center(c.bodies.size()), stretch(c.bodies.size());
+  for (std::size_t b = 0; b < c.bodies.size(); ++b) {
+    const Shape<Dim> shape = Shape<Dim>::from_body(c.bodies[b], dx);
+    if (c.bodies[b].fill != "relaxed" || shape.kind() != ShapeKind::kEllipsoid) continue;
+    relaxes[b] = 1;
+    center[b] = shape.center();
+    const Vec<Dim> semi = shape.half_extent();
+    stretch[b] = semi / std::pow(semi.prod(), 1.0 / Dim);
+  }
+  ParticleStore<Dim> sphere;
+  std::vector<std::size_t> origin;  // index in `store` of each relaxed particle
+  for (std::size_t i = 0; i < store.owned; ++i) {
+    const auto b = static_cast<std::size_t>(store.body[i]);
+    if (!relaxes[b]) continue;
+    origin.push_back(i);
+    const Vec<Dim> x = center[b] + (store.position[i] - center[b]).cwiseQuotient(stretch[b]);
+    sphere.add(x, Vec<Dim>::Zero(), store.mass[i], store.density[i], store.body[i]);
+  }
+  if (origin.empty()) return report;
+
+  Case rc = c;
+  rc.time.max_steps = 0;
+  Simulation<Dim> sim(rc, std::move(sphere));
+  const double keep = 1.0 - c.relax.damping;
+  report.ran = true;
+  for (long s = 0; s < c.relax.steps; ++s) {
+    sim.step();
+    auto& p = sim.particles();
+    double vmax2 = 0.0;
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      p.velocity[i] *= keep;
+      vmax2 = std::max(vmax2, p.velocity[i].squaredNorm());
+    }
+    report.steps = s + 1;
+    report.final_max_speed = std::sqrt(vmax2);
+    if (s == 0) report.initial_max_speed = report.final_max_speed;
+    if (s > 10 && report.final_max_speed < c.relax.tolerance) break;
+  }
+  report.simulated_time = sim.time();
+  // Back onto the shapes. The simulation reordered its particles; ids say where each came from.
+  const ParticleStore<Dim>& p = sim.particles();
+  report.min_density = *std::min_element(p.density.begin(), p.density.begin() + p.owned);
+  report.max_density = *std::max_element(p.density.begin(), p.density.begin() + p.owned);
+  for (std::size_t k = 0; k < p.owned; ++k) {
+    const std::size_t i = origin[static_cast<std::size_t>(p.id[k])];
+    const auto b = static_cast<std::size_t>(store.body[i]);
+    const Vec<Dim> offset = (p.position[k] - center[b]).cwiseProduct(stretch[b]);
+    // Velocities stay the fill's rigid motion: particles move a small fraction of dx here.
+    store.position[i] = center[b] + offset;
+    store.density[i] = p.density[k];
+  }
+  return report;
+}
+
+template RelaxReport relax_bodies<2>(const Case&, ParticleStore<2>&);
+template RelaxReport relax_bodies<3>(const Case&, ParticleStore<3>&);
+
+}  // namespace meniscus

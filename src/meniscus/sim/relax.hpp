@@ -1,0 +1,38 @@
+#pragma once
+// The relaxation pass of fill = "relaxed" (the quiet start). The layered packing with solved
+// masses has a uniform density, but it is not the discrete equilibrium of the scheme with
+// surface tension: the surface force acts on one layer of particles and the pressure that holds
+// it comes through truncated kernel sums, so the outer layers must settle into a slightly
+// non-uniform state first. Started from the packing, a drop rings with acoustic waves of
+// ~0.05 m/s (a pressure noise of ~1 kPa, above the Laplace pressure of the paper's drops) that
+// viscosity does not damp.
+//
+// So each curved relaxed body is first brought to rest in its equilibrium shape, the circle /
+// sphere of the same volume, by damped SPH: the full right-hand side (surface force included),
+// velocities multiplied by (1 - damping) after every step, until the largest speed falls below
+// the tolerance. It is then stretched back onto its shape by the same volume-preserving map as
+// the packing (body_fitted.hpp), keeping its masses and, for the continuity density, its
+// relaxed densities. Rectangles and boxes are not relaxed (with surface tension they are not an
+// equilibrium shape to relax in).
+#include <cstddef>
+
+#include "meniscus/case/case.hpp"
+#include "meniscus/core/particles.hpp"
+
+namespace meniscus {
+
+struct RelaxReport {
+  bool ran = false;
+  long steps = 0;
+  double simulated_time = 0.0;  // s
+  double initial_max_speed = 0.0;  // m/s, the packing's largest speed after its first step
+  double final_max_speed = 0.0;    // m/s
+  double min_density = 0.0, max_density = 0.0;  // kg/m^3 after relaxation
+};
+
+// Relaxes the particles of every body with fill = "relaxed" and an ellipsoidal shape, in place.
+// `store` is what fill_bodies made of `c`. No-op without surface tension.
+template <int Dim>
+RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store);
+
+}  // namespace meniscus

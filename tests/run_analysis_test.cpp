@@ -1,0 +1,188 @@
+// Analysis of a run folder (analysis/run_analysis.hpp) on a synthetic diagnostics.csv and
+// case.toml: the planted values come back, a partial last line is dropped with a note, and
+// malformed input is refused naming the file, the line or column, and the reason.
+#include "meniscus/analysis/run_analysis.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "analysis_test_support.hpp"
+#include "io_test_support.hpp"
+#include "meniscus/analysis/theory.hpp"
+#include "meniscus/io/atomic_file.hpp"
+
+namespace meniscus {
+namespace {
+
+using analysis_test::synthetic_csv;
+using analysis_test::SyntheticRun;
+using analysis_test::write_synthetic_run;
+using io_test::TempDir;
+
+std::string error_of(const std::filesystem::path& dir) {
+  try {
+    analyze_run(dir);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunAnalysis, RecoversThePlantedValues) {
+  const TempDir dir;
+  const SyntheticRun s;
+  write_synthetic_run(dir.path(), s);
+  const RunAnalysis a = analyze_run(dir.path());
+  ASSERT_TRUE(a.fit.has_value()) << a.fit_error;
+  EXPECT_NEAR(a.fit->omega, s.omega, 1e-7 * s.omega);
+  EXPECT_NEAR(a.fit->gamma, s.gamma, 1e-6 * s.gamma);
+  EXPECT_NEAR(a.fit->amplitude, s.amplitude, 1e-6 * s.amplitude);
+  EXPECT_EQ(a.rows, s.rows);
+  EXPECT_EQ(a.window_samples, s.rows);
+  EXPECT_DOUBLE_EQ(a.end_time, s.time(s.rows - 1));
+  EXPECT_EQ(a.dimension, 2);
+  EXPECT_DOUBLE_EQ(a.surface_tension, SyntheticRun::kSurfaceTension);
+
+  // Theory at R = 4 mm: 484.1 rad/s; 2D damping 2 n (n - 1) nu / R^2 = 4 * 1e-6 / 16e-6.
+  EXPECT_NEAR(a.radius, s.radius, 1e-15);
+  EXPECT_NEAR(a.omega_theory, 484.1, 0.05);
+  EXPECT_NEAR(a.damping_rate_theory, 0.25, 1e-12);
+  EXPECT_NEAR(a.rel_error(), (s.omega - a.omega_theory) / a.omega_theory, 1e-8);
+  EXPECT_LT(a.rel_error(), 0.0);  // signed
+
+  EXPECT_NEAR(a.max_aspect_ratio, s.aspect, 1e-12);
+  EXPECT_DOUBLE_EQ(a.max_aspect_ratio_time, s.time(s.aspect_row));
+  EXPECT_NEAR(a.mass_drift, s.mass_drift, 1e-6 * s.mass_drift);
+  EXPECT_NEAR(a.volume_drift, s.volume_drift, 1e-9 * s.volume_drift);
+  EXPECT_NEAR(a.momentum_drift, s.momentum_drift, 1e-9 * s.momentum_drift);
+  EXPECT_NEAR(a.momentum_drift_relative, s.momentum_drift / (s.mass0() * s.max_speed),
+              1e-9 * a.momentum_drift_relative);
+  EXPECT_NEAR(a.angular_momentum_drift, s.angular_momentum_drift, 1e-3 * s.angular_momentum_drift);
+  EXPECT_NEAR(a.angular_momentum_drift_relative, s.angular_momentum_drift / s.angular_momentum0,
+              1e-8);
+  EXPECT_NEAR(a.centroid_drift, s.centroid_drift, 1e-9 * s.centroid_drift);
+  EXPECT_TRUE(a.notes.empty());
+
+  const nlohmann::json j = analysis_json(a);
+  EXPECT_DOUBLE_EQ(j["omega"].get<double>(), a.fit->omega);
+  EXPECT_TRUE(j["fit_error"].is_null());
+}
+
+TEST(RunAnalysis, WindowSelectsTheFittedSamples) {
+  const TempDir dir;
+  write_synthetic_run(dir.path());
+  AnalysisOptions o;
+  o.from = 0.01;
+  o.to = 0.025;
+  const RunAnalysis a = analyze_run(dir.path(), o);
+  ASSERT_TRUE(a.fit.has_value()) << a.fit_error;
+  EXPECT_NEAR(a.window_from, 0.01, 1e-12);
+  EXPECT_NEAR(a.window_to, 0.025, 1e-12);
+  EXPECT_EQ(a.window_samples, 751u);
+  EXPECT_NEAR(a.fit->omega, SyntheticRun{}.omega, 1e-6 * SyntheticRun{}.omega);
+  EXPECT_EQ(a.rows, SyntheticRun{}.rows);  // the drifts still cover the whole record
+}
+
+TEST(RunAnalysis, TooShortARecordStillReportsTheRest) {
+  const TempDir dir;
+  SyntheticRun s;
+  s.rows = 12;
+  s.aspect_row = 5;
+  write_synthetic_run(dir.path(), s);
+  const RunAnalysis a = analyze_run(dir.path());
+  EXPECT_FALSE(a.fit.has_value());
+  EXPECT_NE(a.fit_error.find("12 samples"), std::string::npos) << a.fit_error;
+  EXPECT_NEAR(a.max_aspect_ratio, s.aspect, 1e-12);
+  EXPECT_NEAR(a.volume_drift, s.volume_drift, 1e-9 * s.volume_drift);
+  const nlohmann::json j = analysis_json(a);
+  EXPECT_TRUE(j["omega"].is_null());
+  EXPECT_TRUE(j["rel_error"].is_null());
+  EXPECT_EQ(j["fit_error"].get<std::string>(), a.fit_error);
+}
+
+TEST(RunAnalysis, PartialLastLineIsIgnoredWithANote) {
+  const SyntheticRun s;
+  const std::string full = synthetic_csv(s);
+  const std::string last_row = full.substr(full.rfind('\n', full.size() - 2) + 1);
+  // An interrupted writer: a row cut anywhere, or a whole row whose newline never came.
+  for (const std::string& tail : {last_row.substr(0, 17), last_row.substr(0, last_row.size() - 1),
+                                  std::string("1500,0.03,2e-05\n")}) {
+    SCOPED_TRACE(tail);
+    const DiagnosticsTable t = parse_diagnostics_csv(full + tail, "x/diagnostics.csv");
+    EXPECT_EQ(t.rows(), s.rows);
+    ASSERT_EQ(t.notes.size(), 1u);
+    EXPECT_NE(t.notes[0].find("x/diagnostics.csv: line 1502: partial last line ignored"),
+              std::string::npos)
+        << t.notes[0];
+  }
+  EXPECT_TRUE(parse_diagnostics_csv(full, "x").notes.empty());
+  EXPECT_TRUE(parse_diagnostics_csv(full + "\n\n", "x").notes.empty());
+}
+
+TEST(RunAnalysis, MalformedCsvNamesTheFileTheLineAndTheReason) {
+  const SyntheticRun s;
+  const std::string full = synthetic_csv(s);
+  const auto refused = [](const std::string& text) {
+    try {
+      parse_diagnostics_csv(text, "run/diagnostics.csv");
+    } catch (const DiagnosticsFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // A short row that is not the last one.
+  std::string short_row = full;
+  short_row.insert(short_row.find('\n', short_row.find('\n') + 1) + 1, "1,2,3\n");
+  EXPECT_NE(refused(short_row).find("run/diagnostics.csv: line 3: 3 fields, expected"),
+            std::string::npos)
+      << refused(short_row);
+  std::string word = full;
+  word.replace(word.find("\n0,0,") + 3, 1, "zero");
+  EXPECT_NE(refused(word).find("line 2: column 'time': `zero` is not a number"), std::string::npos)
+      << refused(word);
+  EXPECT_NE(refused("").find("no header"), std::string::npos);
+}
+
+TEST(RunAnalysis, MissingColumnNamesTheColumnAndTheFile) {
+  const TempDir dir;
+  std::string csv = synthetic_csv(SyntheticRun{});
+  csv.replace(csv.find("moment_yy"), 9, "moment_qq");
+  write_synthetic_run(dir.path(), csv);
+  EXPECT_THROW(analyze_run(dir.path()), DiagnosticsFormatError);
+  const std::string message = error_of(dir.path());
+  EXPECT_NE(message.find("moment_yy"), std::string::npos) << message;
+  EXPECT_NE(message.find((dir.path() / "diagnostics.csv").string()), std::string::npos) << message;
+}
+
+TEST(RunAnalysis, MissingFilesAreIoErrorsNamingThePath) {
+  const TempDir dir;
+  EXPECT_THROW(analyze_run(dir / "nowhere"), IoError);
+  EXPECT_NE(error_of(dir / "nowhere").find((dir / "nowhere").string()), std::string::npos);
+  EXPECT_THROW(analyze_run(dir.path()), IoError);  // no case.toml
+  EXPECT_NE(error_of(dir.path()).find("case.toml"), std::string::npos);
+  write_synthetic_run(dir.path());
+  std::filesystem::remove(dir / "diagnostics.csv");
+  EXPECT_THROW(analyze_run(dir.path()), IoError);
+  EXPECT_NE(error_of(dir.path()).find("diagnostics.csv"), std::string::npos);
+}
+
+TEST(RunAnalysis, ThreeDimensionalColumnsAreRequiredForA3dCase) {
+  // A 2D table with a 3D case: the missing z columns are named.
+  const TempDir dir;
+  write_synthetic_run(dir.path());
+  const DiagnosticsTable t = read_diagnostics_csv(dir / "diagnostics.csv");
+  Case c = read_case_file(dir / "case.toml");
+  c.dimension = 3;
+  try {
+    analyze_diagnostics(t, c);
+    ADD_FAILURE() << "a 3D case with 2D columns was accepted";
+  } catch (const DiagnosticsFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("extent_z"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace meniscus
