@@ -18,6 +18,7 @@ Commands register_commands(CLI::App& app) {
   register_validate_geometry(app, commands);
   register_analyze(app, commands);
   register_sweep(app, commands);
+  register_validate_paper(app, commands);
   return commands;
 }
 

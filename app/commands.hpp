@@ -22,5 +22,6 @@ void register_curvature(CLI::App& app, Commands& commands);
 void register_validate_geometry(CLI::App& app, Commands& commands);
 void register_analyze(CLI::App& app, Commands& commands);
 void register_sweep(CLI::App& app, Commands& commands);
+void register_validate_paper(CLI::App& app, Commands& commands);
 
 }  // namespace meniscus

@@ -13,3 +13,11 @@ target_compile_definitions(meniscus_tests PRIVATE
   MENISCUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(meniscus_tests meniscus)
 gtest_discover_tests(meniscus_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+# The paper's reduced targets that the code does not meet yet, and long validation runs: their
+# own binary, label "validation", left out of the default suite (scripts/test.sh).
+file(GLOB MENISCUS_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*_test.cpp)
+add_executable(meniscus_validation_tests ${MENISCUS_VALIDATION_SOURCES})
+target_compile_options(meniscus_validation_tests PRIVATE -Wall -Wextra)
+target_link_libraries(meniscus_validation_tests PRIVATE meniscus_lib GTest::gtest GTest::gtest_main)
+gtest_discover_tests(meniscus_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "validation")

@@ -81,7 +81,7 @@ struct BodySpec {
   std::vector<double> velocity;           // dimension components
   std::vector<double> angular_velocity;   // 1 component in 2D, 3 in 3D, rad/s about center
   double strain_rate = 0.0;               // 1/s: v += s (x, -y) in 2D, s (x, -y/2, -z/2) in 3D
-  std::string fill = "relaxed";           // relaxed (body-fitted, rest masses) | lattice
+  std::string fill = "relaxed";           // relaxed (layers) | packed | lattice (fill.hpp)
   std::string initial_pressure = "laplace";  // laplace | zero (relaxed fill only)
 
   friend bool operator==(const BodySpec&, const BodySpec&) = default;

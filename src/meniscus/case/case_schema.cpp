@@ -415,11 +415,12 @@ std::vector<KeySpec> build_schema() {
        .type = T::kString,
        .presence = P::kDefault,
        .default_value = std::string("relaxed"),
-       .choices = {"relaxed", "lattice"},
+       .choices = {"relaxed", "packed", "lattice"},
        .description =
-           "initial particles: relaxed (curved shapes in concentric layers, rectangles and boxes "
-           "on the lattice, masses solved so that the summation density is uniform; see "
-           "body_fitted.hpp) or lattice (the paper's: centre + (k + 0 or 1/2) dx per axis, equal "
+           "initial particles: relaxed (curved shapes: concentric rings / shells stretched onto "
+           "the shape), packed (curved shapes: the lattice packed by particle shifting with the "
+           "outer layer held to the shape), both with rectangles and boxes on the lattice and "
+           "masses solved for a uniform summation density (body_fitted.hpp, fill.hpp); or lattice (the paper's: centre + (k + 0 or 1/2) dx per axis, equal "
            "masses rho0 dx^dim)",
        .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].fill = as_string(v); },
        .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].fill; }});

@@ -1,19 +1,26 @@
 #pragma once
-// Body-fitted particle layouts for fill = "relaxed". A lattice clipped to a curved shape is a
+// Body-fitted particle layouts for fill = "relaxed" (layers) and fill = "packed". A lattice clipped to a curved shape is a
 // staircase whose curvature errors are of order 1 / dx (docs/validation.md), far above the
 // curvature of the shape, and its concave steps are under-dense.
 //
-// Circles, ellipses, spheres and ellipsoids are packed in the circle / sphere of the same area
-// / volume, R = (prod semi_axes)^(1/Dim), and then mapped onto the shape by x_a -> x_a *
-// semi_axis_a / R, which preserves volume (its Jacobian is 1). The packing starts from the
-// clipped lattice (equal volumes dx^Dim, a uniform interior) and is relaxed by particle shifting
-// (particle_shifting.hpp) with the outer layer held to the sphere of radius R - dx/2:
-//   - particles farther than R - dx from the centre form the outer layer and are projected
-//     onto that sphere after every sweep, so it stays smooth and half a spacing inside;
+// fill = "packed": circles, ellipses, spheres and ellipsoids start from the clipped lattice (equal volumes
+// dx^Dim, a uniform interior), which is then relaxed by particle shifting
+// (particle_shifting.hpp) with its outer layer held to the ellipsoid half a spacing inside the
+// surface (semi-axes a - dx/2):
+//   - particles outside the ellipsoid a spacing inside (a - dx) form the outer layer and are
+//     projected radially onto the layer ellipsoid after every sweep, so it stays smooth;
 //   - the outer layer and the particles within the kernel support of it move only along it, so
 //     the missing neighbours outside do not pull the packing outward;
 //   - the rest move down the gradient of the particle concentration, which evens the spacing
 //     where the staircase left it uneven.
+//
+// fill = "relaxed" (the default): concentric layers instead, a particle at the centre and K = round(R/dx - 1/2)
+// rings / shells of the circle / sphere of the same volume, R = (prod semi_axes)^(1/Dim), at
+// radii k dr, dr = (R - dx/2) / K, each with as many points as its annulus / shell has volumes
+// dx^Dim (2D: an even number, equally spaced, rings staggered, symmetric about both axes; 3D: a
+// golden-spiral set per shell, each shell turned differently), then stretched onto the shape by
+// x_a -> x_a semi_axis_a / R (volume-preserving). Regular layers under the surface, a hexagonal
+// packing near the centre.
 // Rectangles and boxes are already body-fitted by the lattice (fill.hpp) and keep it.
 #include <vector>
 
@@ -32,6 +39,11 @@ template <int Dim>
 std::vector<Vec<Dim>> relaxed_packing(const Shape<Dim>& shape, double dx, int sweeps,
                                       PackingReport* report = nullptr);
 
+template <int Dim>
+std::vector<Vec<Dim>> layered_points(const Shape<Dim>& shape, double dx);
+
+extern template std::vector<Vec<2>> layered_points<2>(const Shape<2>&, double);
+extern template std::vector<Vec<3>> layered_points<3>(const Shape<3>&, double);
 extern template std::vector<Vec<2>> relaxed_packing<2>(const Shape<2>&, double, int, PackingReport*);
 extern template std::vector<Vec<3>> relaxed_packing<3>(const Shape<3>&, double, int, PackingReport*);
 

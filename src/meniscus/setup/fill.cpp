@@ -237,7 +237,7 @@ void quiet_start(const Case& c, const std::vector<Shape<Dim>>& shapes,
   std::vector<std::uint8_t> adjustable(store.size(), 0);
   bool any = false;
   for (std::size_t b = 0; b < shapes.size(); ++b) {
-    if (c.bodies[b].fill != "relaxed") continue;
+    if (c.bodies[b].fill == "lattice") continue;
     any = true;
     const double p = tension && c.bodies[b].initial_pressure == "laplace"
                          ? laplace_pressure(c, shapes[b]) : 0.0;
@@ -266,7 +266,7 @@ void quiet_start(const Case& c, const std::vector<Shape<Dim>>& shapes,
     // The continuity density starts from whatever density it is given: equal masses carrying
     // the body's volume, at the target density, are a quiet start without a mass solve.
     for (std::size_t b = 0; b < shapes.size(); ++b) {
-      if (c.bodies[b].fill != "relaxed") continue;
+      if (c.bodies[b].fill == "lattice") continue;
       const double n = static_cast<double>(first[b + 1] - first[b]);
       for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
         store.mass[i] = target[i] * shapes[b].volume() / n;
@@ -280,8 +280,10 @@ void quiet_start(const Case& c, const std::vector<Shape<Dim>>& shapes,
   report->bodies.clear();
   for (std::size_t b = 0; b < shapes.size(); ++b) {
     BodyFillReport r;
-    r.layout = c.bodies[b].fill == "relaxed" && shapes[b].kind() == ShapeKind::kEllipsoid
-                   ? "packed" : "lattice";
+    r.layout = shapes[b].kind() != ShapeKind::kEllipsoid ? "lattice"
+               : c.bodies[b].fill == "packed"           ? "packed"
+               : c.bodies[b].fill == "relaxed"          ? "layers"
+                                                        : "lattice";
     r.particles = first[b + 1] - first[b];
     r.target_density = target[first[b]];
     const Shape<Dim> inner(shapes[b].kind(), shapes[b].center(),
@@ -299,7 +301,7 @@ void quiet_start(const Case& c, const std::vector<Shape<Dim>>& shapes,
     }
     r.packing_error_min = std::isfinite(lo) ? lo : 0.0;
     r.packing_error_max = std::isfinite(hi) ? hi : 0.0;
-    r.mass_iterations = c.bodies[b].fill == "relaxed" ? solved.iterations : 0;
+    r.mass_iterations = c.bodies[b].fill != "lattice" ? solved.iterations : 0;
     report->bodies.push_back(r);
   }
 }
@@ -365,6 +367,8 @@ ParticleStore<Dim> fill_bodies(const Case& c, FillReport* report) {
     };
     first[b] = store.size();
     if (c.bodies[b].fill == "relaxed" && shapes[b].kind() == ShapeKind::kEllipsoid) {
+      for (const Vec<Dim>& d : layered_points(shapes[b], dx)) add(d);
+    } else if (c.bodies[b].fill == "packed" && shapes[b].kind() == ShapeKind::kEllipsoid) {
       PackingReport packing;
       for (const Vec<Dim>& d :
            relaxed_packing(shapes[b], dx, static_cast<int>(c.relax.packing_sweeps), &packing)) {

@@ -25,7 +25,7 @@ inline constexpr double kBytesPerParticle3d = 1000.0;
 
 // How the initial state of each body came out (logged by the run, written to summary.json).
 struct BodyFillReport {
-  std::string layout;           // "packed" (body_fitted.hpp) or "lattice"
+  std::string layout;           // "layers" or "packed" (body_fitted.hpp), or "lattice"
   int packing_sweeps = 0;
   double packing_last_shift = 0.0;  // m, largest shift of the last packing sweep
   std::size_t particles = 0;
@@ -46,7 +46,8 @@ struct FillReport {
 // Particles of all bodies, velocity = body velocity + angular_velocity x (x - centre), body
 // index = position in case.bodies. Bodies in order.
 //   fill = "lattice": the lattice above, mass rho0 dx^Dim, density rho0 (the paper's start).
-//   fill = "relaxed": curved shapes packed by relaxation (body_fitted.hpp), rectangles and boxes
+//   fill = "relaxed" / "packed": curved shapes in concentric layers / packed by particle shifting
+//     (body_fitted.hpp), rectangles and boxes
 //     on the lattice; then masses solved so that the plain summation density is uniform: rho0,
 //     plus p_L / c^2 with initial_pressure = "laplace" (p_L = sigma (dim - 1) / R of the
 //     equal-volume circle / sphere; only with surface tension on), which is the quiet start.

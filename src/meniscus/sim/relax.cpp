@@ -21,7 +21,7 @@ RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
   std::vector<Vec<Dim>> center(c.bodies.size()), stretch(c.bodies.size());
   for (std::size_t b = 0; b < c.bodies.size(); ++b) {
     const Shape<Dim> shape = Shape<Dim>::from_body(c.bodies[b], dx);
-    if (c.bodies[b].fill != "relaxed" || shape.kind() != ShapeKind::kEllipsoid) continue;
+    if (c.bodies[b].fill == "lattice" || shape.kind() != ShapeKind::kEllipsoid) continue;
     relaxes[b] = 1;
     center[b] = shape.center();
     const Vec<Dim> semi = shape.half_extent();

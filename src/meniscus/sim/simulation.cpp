@@ -154,25 +154,32 @@ void Simulation<Dim>::step(double until) {
 
 template <int Dim>
 void Simulation<Dim>::check_finite(const char* stage) const {
+  // A particle faster than the sound speed means the weakly compressible model has broken down
+  // (the flow speeds of these problems are a small fraction of c): an exploding run, stopped
+  // here with a message rather than when its particles leave the neighbour grid.
+  const double speed_limit2 = params_.sound_speed * params_.sound_speed;
   std::size_t first = store_.owned;
   const std::size_t owned = store_.owned;
 #pragma omp parallel for schedule(static) reduction(min : first)
   for (std::size_t i = 0; i < owned; ++i) {
     if (!store_.position[i].allFinite() || !store_.velocity[i].allFinite() ||
-        !std::isfinite(store_.density[i]) || !store_.acceleration[i].allFinite()) {
+        !std::isfinite(store_.density[i]) || !store_.acceleration[i].allFinite() ||
+        store_.velocity[i].squaredNorm() > speed_limit2) {
       first = std::min(first, i);
     }
   }
   if (first == owned) return;
   const std::size_t i = first;
-  const char* what = !store_.position[i].allFinite()   ? "position"
-                     : !store_.velocity[i].allFinite() ? "velocity"
-                     : !std::isfinite(store_.density[i]) ? "density"
-                                                         : "acceleration";
+  const char* what = !store_.position[i].allFinite()     ? "a non-finite position"
+                     : !store_.velocity[i].allFinite()   ? "a non-finite velocity"
+                     : !std::isfinite(store_.density[i]) ? "a non-finite density"
+                     : !store_.acceleration[i].allFinite() ? "a non-finite acceleration"
+                                                           : "a speed above the sound speed";
   throw NumericalError(fmt::format(
-      "numerical failure ({}) at step {}, time {:.9g} s: particle {} has a non-finite {} "
-      "(density {:.6g}, speed {:.6g} m/s)",
-      stage, steps_, time_, store_.id[i], what, store_.density[i], store_.velocity[i].norm()));
+      "numerical failure ({}) at step {}, time {:.9g} s: particle {} has {} (density {:.6g} "
+      "kg/m^3, speed {:.6g} m/s, sound speed {:.6g} m/s, at {})",
+      stage, steps_, time_, store_.id[i], what, store_.density[i], store_.velocity[i].norm(),
+      params_.sound_speed, fmt::join(store_.position[i].data(), store_.position[i].data() + Dim, ", ")));
 }
 
 template <int Dim>

@@ -1,0 +1,117 @@
+#pragma once
+// Drops with surface tension, run in-process for the physics tests: a case built in code with
+// the method choices of the benchmark case files (relaxed fill, continuity density, particle
+// shifting 0.01, momentum correction per piece), and the mode-2 frequency measured the way
+// `meniscus analyze` does (a damped cosine fitted to moment_xx - moment_yy).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "meniscus/analysis/damped_fit.hpp"
+#include "meniscus/analysis/theory.hpp"
+#include "meniscus/setup/fill.hpp"
+#include "meniscus/sim/simulation.hpp"
+#include "test_support.hpp"
+
+namespace meniscus::testing {
+
+// A drop of radius `radius` (m) at spacing dx, at rest unless strain_rate is set (a mode-2
+// start from the round drop, v = s (x, -y) / s (x, -y/2, -z/2)), or an ellipse / ellipsoid of
+// aspect ratio `aspect` with the same volume when aspect != 1.
+inline Case surface_drop_case(int dim, double radius, double dx, double aspect = 1.0,
+                              double strain_rate = 0.0, double sigma = 2.5) {
+  Case c = water_case(dim, dx);
+  c.surface.model = "zhang2010";
+  c.fluid.surface_tension = sigma;
+  c.discretization.density = "continuity";
+  c.discretization.shifting = 0.01;
+  BodySpec b;
+  b.center.assign(dim, 0.0);
+  b.velocity.assign(dim, 0.0);
+  b.angular_velocity.assign(dim == 2 ? 1 : 3, 0.0);
+  b.strain_rate = strain_rate;
+  if (aspect == 1.0) {
+    b.shape = dim == 2 ? "circle" : "sphere";
+    b.radius = radius;
+  } else if (dim == 2) {
+    b.shape = "ellipse";
+    b.semi_axes = {radius * std::sqrt(aspect), radius / std::sqrt(aspect)};
+  } else {
+    b.shape = "ellipsoid";
+    const double a = radius * std::pow(aspect, 2.0 / 3.0), o = radius / std::pow(aspect, 1.0 / 3.0);
+    b.semi_axes = {a, o, o};
+  }
+  c.bodies = {b};
+  return c;
+}
+
+struct ModeTwo {
+  DampedFit fit;
+  double omega_theory = 0.0;
+  double rel_error = 0.0;
+};
+
+// Runs to `end` and fits the mode-2 signal.
+template <int Dim>
+ModeTwo measure_mode_two(const Case& c, double end) {
+  Simulation<Dim> sim(c, fill_bodies<Dim>(c));
+  std::vector<double> t, s;
+  double volume0 = 0.0;
+  while (sim.time() < end * (1.0 - 1e-12)) {
+    const auto d = sim.diagnostics();
+    if (t.empty()) volume0 = d.volume;
+    t.push_back(d.time);
+    s.push_back(d.moment[0] - d.moment[1]);
+    sim.step(end);
+  }
+  ModeTwo m;
+  m.fit = fit_damped_cosine(t, s);
+  m.omega_theory = rayleigh_frequency(Dim, 2, c.fluid.surface_tension, c.fluid.density,
+                                      equivalent_radius(Dim, volume0));
+  m.rel_error = m.fit.omega / m.omega_theory - 1.0;
+  std::printf("%dD mode 2, %zu particles: omega %.2f +- %.2f rad/s, Rayleigh %.2f, error %+.4f, "
+              "damping %.2f 1/s, fit rms %.3f\n",
+              Dim, sim.particles().owned, m.fit.omega, m.fit.omega_sigma, m.omega_theory,
+              m.rel_error, m.fit.gamma, m.fit.rms_relative);
+  return m;
+}
+
+// Mean pressure of the particles within half the radius, averaged over the last half of the
+// run, against the Laplace pressure (dim - 1) sigma / R; and the largest speed reached.
+template <int Dim>
+inline void expect_laplace_pressure(double radius, double dx, double end) {
+  const Case c = surface_drop_case(Dim, radius, dx);
+  Simulation<Dim> sim(c, fill_bodies<Dim>(c));
+  double sum = 0.0, max_speed = 0.0;
+  long samples = 0;
+  while (sim.time() < end * (1.0 - 1e-12)) {
+    sim.step(end);
+    const auto& p = sim.particles();
+    for (std::size_t i = 0; i < p.owned; ++i) max_speed = std::max(max_speed, p.velocity[i].norm());
+    if (sim.time() < 0.5 * end) continue;
+    double mean = 0.0;
+    long n = 0;
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      if (p.position[i].norm() < 0.5 * radius) {
+        mean += p.pressure[i];
+        ++n;
+      }
+    }
+    sum += mean / static_cast<double>(n);
+    ++samples;
+  }
+  const double laplace = (Dim - 1) * c.fluid.surface_tension / radius;
+  const double pressure = sum / static_cast<double>(samples);
+  // Spurious speed against the capillary speed sqrt(sigma / (rho R)).
+  const double capillary = std::sqrt(c.fluid.surface_tension / (c.fluid.density * radius));
+  std::printf("%dD static drop R = %.0f dx: interior pressure %.1f Pa, Laplace %.1f Pa (%+.2f %%); "
+              "largest speed %.3g m/s = %.3f of the capillary speed\n",
+              Dim, radius / dx, pressure, laplace, 100.0 * (pressure / laplace - 1.0), max_speed,
+              max_speed / capillary);
+  EXPECT_NEAR(pressure / laplace, 1.0, 0.05);
+}
+
+}  // namespace meniscus::testing

@@ -1,0 +1,59 @@
+// Drops under surface tension in the default suite, reduced from the paper's benchmarks so they
+// run in about a minute: the static Laplace pressure in 2D, and the mode-2 frequency of
+// a 2D drop at R = 32 dx started with a mode-2 velocity from the round drop. Targets this code
+// does not meet yet (the paper's 798-particle and reduced 3D frequencies, the 3D static drop
+// within 5 % at an affordable size) are "validation"-label tests in tests/validation/, with
+// the numbers in docs/validation.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <string>
+
+#include "drop_dynamics_support.hpp"
+
+namespace meniscus {
+namespace {
+
+using testing::expect_laplace_pressure;
+using testing::measure_mode_two;
+using testing::surface_drop_case;
+
+TEST(DropDynamics, StaticDropHoldsTheLaplacePressure2d) {
+  expect_laplace_pressure<2>(4.0e-3, 2.5e-4, 2.0e-3);
+}
+
+TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
+  // R = 4 mm at dx = 0.125 mm (3228 particles), started round with the strain rate that gives
+  // about the paper's amplitude (0.2 mm), run 14 ms (about one period).
+  const Case c = surface_drop_case(2, 4.0e-3, 1.25e-4, 1.0, 24.2);
+  const auto m = measure_mode_two<2>(c, 0.014);
+  EXPECT_NEAR(m.rel_error, 0.0, 0.03);
+}
+
+}  // namespace
+}  // namespace meniscus
+
+namespace meniscus {
+namespace {
+
+TEST(DropDynamics, ARunawayParticleStopsTheRunWithStepTimeAndParticle) {
+  // A drop thrown faster than the sound speed: the weakly compressible model does not hold, and
+  // the check that catches exploding runs stops it before the first step.
+  Case c = surface_drop_case(2, 1.0e-3, 2.5e-4);
+  c.bodies[0].velocity = {25.0, 0.0};  // c = 20 m/s
+  try {
+    Simulation<2> sim(c, fill_bodies<2>(c));
+    FAIL() << "no error";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("step 0"), std::string::npos) << m;
+    EXPECT_NE(m.find("time 0 s"), std::string::npos) << m;
+    EXPECT_TRUE(std::regex_search(m, std::regex("particle [0-9]+ has"))) << m;
+    EXPECT_NE(m.find("above the sound speed"), std::string::npos) << m;
+    EXPECT_NE(m.find("speed 25 m/s"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace meniscus
