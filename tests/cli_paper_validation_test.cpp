@@ -49,8 +49,7 @@ formats = ["vtu", "png"]
 
 std::size_t count_of(const std::string& text, const std::string& what) {
   std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
-    ++n;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
   return n;
 }
 
@@ -63,8 +62,8 @@ struct Folders {
   }
   std::string arguments() const {
     return "validate-paper --only frequency_2d_798 --quick --jobs 2 --cases " +
-           shell_quote(cases.string()) + " --out " + shell_quote(out.string()) +
-           " --keep-runs " + shell_quote(runs.string());
+           shell_quote(cases.string()) + " --out " + shell_quote(out.string()) + " --keep-runs " +
+           shell_quote(runs.string());
   }
 };
 
@@ -134,8 +133,8 @@ TEST(CliValidatePaper, AFailedRunIsReportedAndTheOthersFinish) {
 
 TEST(CliValidatePaper, BadInputIsRefusedBeforeAnythingRuns) {
   const Folders f;
-  Outcome o = run_meniscus("validate-paper --only frequency_4d --out " +
-                           shell_quote(f.out.string()));
+  Outcome o =
+      run_meniscus("validate-paper --only frequency_4d --out " + shell_quote(f.out.string()));
   EXPECT_EQ(o.exit_code, kExitUsage) << o.output;
   EXPECT_NE(o.output.find("frequency_4d"), std::string::npos) << o.output;
   // The cube's case file is not in the folder.
@@ -143,8 +142,7 @@ TEST(CliValidatePaper, BadInputIsRefusedBeforeAnythingRuns) {
                    " --out " + shell_quote(f.out.string()) + " --keep-runs " +
                    shell_quote(f.runs.string()));
   EXPECT_EQ(o.exit_code, kExitIo) << o.output;
-  EXPECT_NE(o.output.find((f.cases / "cube_drop_3d.toml").string()), std::string::npos)
-      << o.output;
+  EXPECT_NE(o.output.find((f.cases / "cube_drop_3d.toml").string()), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("--cases"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(f.out));
   EXPECT_FALSE(fs::exists(f.runs));

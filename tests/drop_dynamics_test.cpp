@@ -26,7 +26,10 @@ TEST(DropDynamics, StaticDropHoldsTheLaplacePressure2d) {
 TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
   // R = 4 mm at dx = 0.125 mm (3228 particles), started round with the strain rate that gives
   // about the paper's amplitude (0.2 mm), run 14 ms (about one period).
-  const Case c = surface_drop_case(2, 4.0e-3, 1.25e-4, 1.0, 24.2);
+  // fill = "packed": the concentric layers of "relaxed" oscillate about 15 % too fast here
+  // (a regular arrangement resists the deformation; docs/validation.md).
+  Case c = surface_drop_case(2, 4.0e-3, 1.25e-4, 1.0, 24.2);
+  c.bodies[0].fill = "packed";
   const auto m = measure_mode_two<2>(c, 0.014);
   EXPECT_NEAR(m.rel_error, 0.0, 0.03);
 }

@@ -5,10 +5,9 @@
 // among them.
 #include "meniscus/validation/paper_validation.hpp"
 
+#include <cairo/cairo.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-
-#include <cairo/cairo.h>
 
 #include <algorithm>
 #include <cmath>
@@ -71,8 +70,7 @@ void expect_frequency_group(const std::vector<PaperRunSpec>& plan, const std::st
     EXPECT_DOUBLE_EQ(s.surface_tension, sigmas[k]);
     EXPECT_NEAR(s.radius, radius, 1e-15);
     const double omega = rayleigh_frequency(base.dimension, 2, sigmas[k], density, radius);
-    EXPECT_NEAR(s.end_time, periods * 2.0 * std::numbers::pi / omega, 1e-12 * s.end_time)
-        << s.name;
+    EXPECT_NEAR(s.end_time, periods * 2.0 * std::numbers::pi / omega, 1e-12 * s.end_time) << s.name;
     EXPECT_TRUE(has_override(s, "output.formats=[]")) << s.name;
     EXPECT_TRUE(has_override(s, fmt::format("fluid.surface_tension={}", sigmas[k]))) << s.name;
     // Few frames: one output interval is the whole run.
@@ -92,8 +90,7 @@ TEST(PaperPlan, FullModeHasEveryGroupByTheRule) {
   const std::vector<double> sigmas = {0.5, 1, 2, 3, 4, 5};
   expect_frequency_group(plan, "frequency_2d_798", "oscillating_drop_2d.toml", sigmas, 2.2);
   expect_frequency_group(plan, "frequency_2d_3224", "oscillating_drop_2d_3224.toml", sigmas, 2.2);
-  expect_frequency_group(plan, "frequency_2d_12878", "oscillating_drop_2d_12878.toml", {2.5},
-                         2.2);
+  expect_frequency_group(plan, "frequency_2d_12878", "oscillating_drop_2d_12878.toml", {2.5}, 2.2);
   expect_frequency_group(plan, "frequency_3d", "oscillating_drop_3d.toml", {1, 2, 2.5, 3, 4, 5},
                          1.5);
   // R = 4 mm in 2D (the ellipse has the circle's area).
@@ -131,8 +128,8 @@ TEST(PaperPlan, QuickModeDropsTheFinestDriveAndCutsThe3DRuns) {
   EXPECT_EQ(plan.size(), 6u + 6u + 1u + 1u + 1u + 2u + 2u);
   EXPECT_TRUE(in_group(plan, "frequency_2d_12878").empty());
   expect_frequency_group(plan, "frequency_3d", "oscillating_drop_3d.toml", {2.5}, 1.5);
-  expect_frequency_group(plan, "frequency_2d_798", "oscillating_drop_2d.toml",
-                         {0.5, 1, 2, 3, 4, 5}, 2.2);
+  expect_frequency_group(plan, "frequency_2d_798", "oscillating_drop_2d.toml", {0.5, 1, 2, 3, 4, 5},
+                         2.2);
   for (const PaperRunSpec& s : plan) {
     if (s.kind == PaperRunKind::kFrequency) continue;
     const double case_end = read_case_file(s.case_file).time.end;
@@ -208,8 +205,8 @@ void write_text(const fs::path& path, const std::string& text) {
 
 void write_summary(const fs::path& dir, const std::string& status, double wall,
                    const std::string& error = "") {
-  nlohmann::json j = {{"status", status},      {"wall_seconds", wall}, {"simulated_time", 5e-3},
-                      {"particles", 900},      {"steps", 1600},        {"git_revision", "abc123"}};
+  nlohmann::json j = {{"status", status}, {"wall_seconds", wall}, {"simulated_time", 5e-3},
+                      {"particles", 900}, {"steps", 1600},        {"git_revision", "abc123"}};
   if (!error.empty()) j["error"] = error;
   write_text(dir / "summary.json", j.dump(2));
 }
@@ -252,18 +249,16 @@ double square_wobble(double t) { return 0.1 * std::exp(-t / 1.5e-3) * std::cos(2
 
 void write_square_run(const fs::path& dir) {
   write_text(dir / "case.toml", resolved_case_toml(default_case({"time.end=0.005"})));
-  write_text(dir / "diagnostics.csv",
-             diagnostics<2>(501, kSquareDt, [](std::size_t, Diagnostics<2>& d) {
-               const double a = square_wobble(d.time);
-               d.extent = Vec<2>(7.5e-3 * (1 + a), 7.5e-3 * (1 - a));
-               d.kinetic_energy =
-                   1e-3 * std::exp(-d.time / 1.5e-3) * std::pow(std::sin(2e3 * d.time), 2);
-               d.max_speed = 0.5;
-             }));
+  write_text(
+      dir / "diagnostics.csv", diagnostics<2>(501, kSquareDt, [](std::size_t, Diagnostics<2>& d) {
+        const double a = square_wobble(d.time);
+        d.extent = Vec<2>(7.5e-3 * (1 + a), 7.5e-3 * (1 - a));
+        d.kinetic_energy = 1e-3 * std::exp(-d.time / 1.5e-3) * std::pow(std::sin(2e3 * d.time), 2);
+        d.max_speed = 0.5;
+      }));
   write_summary(dir, "complete", 12.0);
   for (int k = 0; k <= 50; ++k) {
-    write_solid_png(dir / "snapshots" / fmt::format("{:06d}.png", k), 16, 16, 0.0, 0.0,
-                    k / 50.0);
+    write_solid_png(dir / "snapshots" / fmt::format("{:06d}.png", k), 16, 16, 0.0, 0.0, k / 50.0);
   }
 }
 
@@ -276,7 +271,8 @@ std::string frame_csv(double dx, bool with_stray) {
       for (int j = 0; j < 3; ++j)
         text += fmt::format("{},{:.17g},{:.17g},0,0,1000,0,0,0,0,0\n", id++, cx + i * dx, j * dx);
   }
-  if (with_stray) text += fmt::format("{},{:.17g},{:.17g},0,0,1000,0,1,0,0,0\n", id, 5 * dx, 8 * dx);
+  if (with_stray)
+    text += fmt::format("{},{:.17g},{:.17g},0,0,1000,0,1,0,0,0\n", id, 5 * dx, 8 * dx);
   return text;
 }
 

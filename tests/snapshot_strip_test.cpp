@@ -3,9 +3,8 @@
 // its pixels come from the inputs; an unreadable picture is an IoError naming it.
 #include "meniscus/validation/snapshot_strip.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cairo/cairo.h>
+#include <gtest/gtest.h>
 
 #include <array>
 #include <cstdint>
@@ -34,8 +33,8 @@ void write_solid_png(const fs::path& path, int width, int height, double r, doub
 
 TEST(SnapshotStrip, PanelsScaledToOneHeightSideBySideWithPixelsFromTheInputs) {
   const TempDir dir;
-  write_solid_png(dir / "red.png", 40, 20, 1, 0, 0);    // 2:1
-  write_solid_png(dir / "blue.png", 30, 30, 0, 0, 1);   // 1:1
+  write_solid_png(dir / "red.png", 40, 20, 1, 0, 0);   // 2:1
+  write_solid_png(dir / "blue.png", 30, 30, 0, 0, 1);  // 1:1
   StripOptions o;
   o.panel_height = 60;
   o.gap = 10;
@@ -43,9 +42,8 @@ TEST(SnapshotStrip, PanelsScaledToOneHeightSideBySideWithPixelsFromTheInputs) {
   o.caption_height = 40;
   o.title = "two panels";
   o.title_height = 20;
-  const Strip s = compose_strip({{dir / "red.png", "t = 0.00 ms\npaper: square"},
-                                 {dir / "blue.png", "t = 1.00 ms"}},
-                                o);
+  const Strip s = compose_strip(
+      {{dir / "red.png", "t = 0.00 ms\npaper: square"}, {dir / "blue.png", "t = 1.00 ms"}}, o);
   ASSERT_EQ(s.panels.size(), 2u);
   EXPECT_EQ(s.panels[0].x, 5);
   EXPECT_EQ(s.panels[0].y, 5 + 20);

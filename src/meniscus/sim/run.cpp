@@ -218,6 +218,13 @@ RunResult run(const Case& c, const RunOptions& options) {
       static_cast<double>(sim.bytes()) / static_cast<double>(result.particles);
   summary.extra["momentum_drift"] = (last.momentum - first.momentum).norm();
   summary.extra["initial_state"] = fill_json(c, fill);
+  const StageSeconds& st = sim.stage_seconds();
+  summary.extra["stage_seconds"] = {{"neighbours", st.neighbours},
+                                    {"detection", st.detection},
+                                    {"density", st.density},
+                                    {"reconstruction", st.reconstruction},
+                                    {"forces", st.forces},
+                                    {"integration", st.integration}};
   summary.extra["relaxation"] = {{"ran", relax.ran},
                                  {"steps", relax.steps},
                                  {"simulated_time", relax.simulated_time},

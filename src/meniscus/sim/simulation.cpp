@@ -1,6 +1,7 @@
 #include "meniscus/sim/simulation.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -58,6 +59,24 @@ double Simulation<Dim>::list_radius() const {
   return reach * (1.0 + kSkin);
 }
 
+namespace {
+
+// Adds the wall time since the last call to *slot.
+class StageClock {
+ public:
+  StageClock() : last_(omp_get_wtime()) {}
+  void charge(double& slot) {
+    const double now = omp_get_wtime();
+    slot += now - last_;
+    last_ = now;
+  }
+
+ private:
+  double last_;
+};
+
+}  // namespace
+
 template <int Dim>
 void Simulation<Dim>::build_lists() {
   cells_.build(store_.position, store_.owned, list_radius());
@@ -82,7 +101,9 @@ void Simulation<Dim>::rebuild_neighbours() {
 template <int Dim>
 void Simulation<Dim>::evaluate() {
   const std::size_t owned = store_.owned;
+  StageClock clock;
   if (surface_) surface_->detect(store_, cells_);
+  clock.charge(stage_seconds_.detection);
   if (!params_.continuity) {
     summation_density(store_, cells_, kernel_, density_next_, density_work_, shepard_);  // Eqs 1-2
   }
@@ -97,6 +118,7 @@ void Simulation<Dim>::evaluate() {
     store_.inv_density2[i] = 1.0 / (rho * rho);
     store_.pressure_term[i] = p * store_.inv_density2[i];
   }
+  clock.charge(stage_seconds_.density);
   // A domain decomposition exchanges density and pressure of ghosts here.
   if (surface_) {
     surface_->reconstruct(store_, cells_);
@@ -114,8 +136,10 @@ void Simulation<Dim>::evaluate() {
     }
     if (spread_force_) spread_surface_force(store_, cells_, kernel_, spread_scratch_);
   }
+  clock.charge(stage_seconds_.reconstruction);
   if (params_.viscosity > 0.0) viscous_stress(store_, cells_, kernel_, params_.viscosity);  // Eq 6
   momentum_and_xsph(store_, cells_, kernel_, params_);  // Eqs 3-4
+  clock.charge(stage_seconds_.forces);
 }
 
 template <int Dim>
@@ -125,6 +149,10 @@ void Simulation<Dim>::step(double until) {
   if (time_ + dt * (1.0 + 1e-9) >= until) dt = until - time_;
   if (!(dt > 0.0)) return;
 
+  const double start = omp_get_wtime();
+  const double evaluated_before = stage_seconds_.detection + stage_seconds_.density +
+                                  stage_seconds_.reconstruction + stage_seconds_.forces;
+  double lists = 0.0;
   predict_half_step(store_, dt, params_.continuity);
   // The lists were built at the start of the step; they stay exact while every particle is
   // within half the skin of where it was.
@@ -136,20 +164,31 @@ void Simulation<Dim>::step(double until) {
   }
   const double allowed = 0.5 * (list_radius() - list_radius() / (1.0 + kSkin));
   if (max_move2 > allowed * allowed) {
+    const double t0 = omp_get_wtime();
     build_lists();
+    lists += omp_get_wtime() - t0;
     ++skin_rebuilds_;
   }
   evaluate();
   correct_full_step(store_, dt, params_.continuity);
   time_ += dt;
   ++steps_;
+  double t0 = omp_get_wtime();
   rebuild_neighbours();
+  lists += omp_get_wtime() - t0;
   if (shifting_ > 0.0) {
     shift_particles(store_, cells_, kernel_, shifting_, shift_);
+    t0 = omp_get_wtime();
     build_lists();
+    lists += omp_get_wtime() - t0;
   }
   evaluate();
   check_finite("step");
+  const double evaluated = stage_seconds_.detection + stage_seconds_.density +
+                           stage_seconds_.reconstruction + stage_seconds_.forces -
+                           evaluated_before;
+  stage_seconds_.neighbours += lists;
+  stage_seconds_.integration += omp_get_wtime() - start - lists - evaluated;
 }
 
 template <int Dim>

@@ -41,6 +41,20 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Wall seconds spent in each part of the step, summed over the run (for summary.json and
+// docs/performance.md).
+struct StageSeconds {
+  double neighbours = 0.0;      // cell lists, reordering, connected pieces
+  double detection = 0.0;       // coverage test
+  double density = 0.0;         // Eqs 1-2 and the equation of state
+  double reconstruction = 0.0;  // interface fit, smoothing, surface force
+  double forces = 0.0;          // viscous stress, momentum, XSPH
+  double integration = 0.0;     // predictor, corrector, shifting, checks
+  double total() const {
+    return neighbours + detection + density + reconstruction + forces + integration;
+  }
+};
+
 template <int Dim>
 class Simulation {
  public:
@@ -81,6 +95,7 @@ class Simulation {
   // at the last evaluation; 0 with the correction off.
   double removed_net_force() const { return removed_net_force_; }
   const ConnectedPieces& pieces() const { return pieces_; }
+  const StageSeconds& stage_seconds() const { return stage_seconds_; }
 
   // Bytes held by particles and neighbour lists.
   std::size_t bytes() const;
@@ -110,6 +125,7 @@ class Simulation {
   std::vector<Vec<Dim>> piece_force_;
   std::vector<double> piece_volume_;
   double removed_net_force_ = 0.0;
+  StageSeconds stage_seconds_;
   int smoothing_passes_ = 0;
   bool spread_force_ = false;
   bool kernel_delta_ = false;

@@ -43,7 +43,8 @@ FlyingParticles count(const FramePositions& frame, double radius) {
   f.radius = radius;
   std::vector<Vec<Dim>> x(f.particles);
   for (std::size_t i = 0; i < f.particles; ++i) {
-    for (int d = 0; d < Dim; ++d) x[i][d] = frame.coordinates[i * Dim + static_cast<std::size_t>(d)];
+    for (int d = 0; d < Dim; ++d)
+      x[i][d] = frame.coordinates[i * Dim + static_cast<std::size_t>(d)];
   }
   std::vector<double> nearest(f.particles, std::numeric_limits<double>::infinity());
   bool searched = false;
@@ -114,8 +115,8 @@ FramePositions parse_frame_positions(std::string_view text, const fs::path& file
       continue;
     }
     if (fields.size() != names.size()) {
-      throw error(fmt::format("line {}: {} fields, expected {}", line_number, fields.size(),
-                              names.size()));
+      throw error(
+          fmt::format("line {}: {} fields, expected {}", line_number, fields.size(), names.size()));
     }
     for (int d = 0; d < frame.dimension; ++d) {
       const std::string_view field = fields[static_cast<std::size_t>(columns[d])];
@@ -166,9 +167,9 @@ std::optional<fs::path> last_csv_frame(const fs::path& run_dir) {
 FlyingParticles count_flying_particles(const FramePositions& frame, double spacing,
                                        double radius_in_spacings) {
   if (!(spacing > 0.0) || !(radius_in_spacings > 0.0)) {
-    throw std::invalid_argument(fmt::format(
-        "flying particles: spacing {} and radius factor {} must be positive", spacing,
-        radius_in_spacings));
+    throw std::invalid_argument(
+        fmt::format("flying particles: spacing {} and radius factor {} must be positive", spacing,
+                    radius_in_spacings));
   }
   const double radius = spacing * radius_in_spacings;
   return frame.dimension == 3 ? count<3>(frame, radius) : count<2>(frame, radius);

@@ -22,8 +22,8 @@ class FrameFormatError : public std::runtime_error {
 
 // The positions of a frame: columns x, y (and z in 3D) found by their header names.
 struct FramePositions {
-  int dimension = 2;                 // 3 when the header has a z column
-  std::vector<double> coordinates;   // dimension values per particle, particle-major
+  int dimension = 2;                // 3 when the header has a z column
+  std::vector<double> coordinates;  // dimension values per particle, particle-major
   std::size_t size() const { return coordinates.size() / static_cast<std::size_t>(dimension); }
 };
 

@@ -44,10 +44,20 @@ struct FrequencyGroup {
 
 const std::vector<FrequencyGroup>& frequency_groups() {
   static const std::vector<FrequencyGroup> groups = {
-      {"frequency_2d_798", "oscillating_drop_2d.toml", 798, 0.021, true,
-       {0.5, 1, 2, 3, 4, 5}, {0.5, 1, 2, 3, 4, 5}},
-      {"frequency_2d_3224", "oscillating_drop_2d_3224.toml", 3224, 0.0043, true,
-       {0.5, 1, 2, 3, 4, 5}, {0.5, 1, 2, 3, 4, 5}},
+      {"frequency_2d_798",
+       "oscillating_drop_2d.toml",
+       798,
+       0.021,
+       true,
+       {0.5, 1, 2, 3, 4, 5},
+       {0.5, 1, 2, 3, 4, 5}},
+      {"frequency_2d_3224",
+       "oscillating_drop_2d_3224.toml",
+       3224,
+       0.0043,
+       true,
+       {0.5, 1, 2, 3, 4, 5},
+       {0.5, 1, 2, 3, 4, 5}},
       {"frequency_2d_12878", "oscillating_drop_2d_12878.toml", 12878, 0.002, false, {2.5}, {2.5}},
       {"frequency_3d", "oscillating_drop_3d.toml", 10694, 0.011, true, {1, 2, 2.5, 3, 4, 5}, {2.5}},
   };
@@ -84,8 +94,14 @@ struct ShapeRun {
 
 const std::vector<ShapeRun>& shape_runs() {
   static const std::vector<ShapeRun> runs = {
-      {"square_2d", "square_2d", "square_drop_2d.toml", PaperRunKind::kRelaxation, "Figs 12-13",
-       {}, {}, kNaN,
+      {"square_2d",
+       "square_2d",
+       "square_drop_2d.toml",
+       PaperRunKind::kRelaxation,
+       "Figs 12-13",
+       {},
+       {},
+       kNaN,
        // Fig 13's 0.4 ms and the text's 1.1 ms, then quarter periods of the n = 4 corner mode
        // (T = 4.5 ms, NOTES.md).
        {{0.0, "square"},
@@ -94,31 +110,66 @@ const std::vector<ShapeRun>& shape_runs() {
         {2.2e-3, "diamond"},
         {3.4e-3, "round-corner square"},
         {4.5e-3, "circle"}}},
-      {"cube_3d", "cube_3d", "cube_drop_3d.toml", PaperRunKind::kRelaxation, "Figs 19-20",
-       {{0.5e-3, 1.22}, {1.0e-3, 1.09}, {1.5e-3, 0.71}, {4.0e-3, 0.054}}, {}, kNaN,
+      {"cube_3d",
+       "cube_3d",
+       "cube_drop_3d.toml",
+       PaperRunKind::kRelaxation,
+       "Figs 19-20",
+       {{0.5e-3, 1.22}, {1.0e-3, 1.09}, {1.5e-3, 0.71}, {4.0e-3, 0.054}},
+       {},
+       kNaN,
        // The times of Figs 19-20 and the shapes the text gives there.
        {{0.0, "cube"},
         {0.5e-3, "dumbbell"},
         {1.0e-3, "sphere, not at rest"},
         {1.5e-3, "diamond"},
         {4.0e-3, "sphere at rest"}}},
-      {"collisions_2d", "collision_head_on_2d", "collision_head_on_2d.toml",
-       PaperRunKind::kCollision, "Figs 14-16",
-       {{0.005, 0.398}, {0.028, 0.108}, {0.042, 0.163}, {0.057, 0.0136}}, {{0.057, 1.5}}, 2.33,
+      {"collisions_2d",
+       "collision_head_on_2d",
+       "collision_head_on_2d.toml",
+       PaperRunKind::kCollision,
+       "Figs 14-16",
+       {{0.005, 0.398}, {0.028, 0.108}, {0.042, 0.163}, {0.057, 0.0136}},
+       {{0.057, 1.5}},
+       2.33,
        {}},
-      {"collisions_2d", "collision_off_center_2d", "collision_off_center_2d.toml",
-       PaperRunKind::kCollision, "Figs 17-18",
-       {{0.008, 0.436}, {0.015, 0.213}, {0.035, 0.167}, {0.065, 0.0576}}, {}, kNaN, {}},
-      {"collisions_3d", "collision_head_on_3d", "collision_head_on_3d.toml",
-       PaperRunKind::kCollision, "Figs 21-22",
-       {{0.001, 1.67}, {0.004, 0.63}, {0.0058, 0.16}, {0.0077, 0.32}, {0.0105, 0.058},
+      {"collisions_2d",
+       "collision_off_center_2d",
+       "collision_off_center_2d.toml",
+       PaperRunKind::kCollision,
+       "Figs 17-18",
+       {{0.008, 0.436}, {0.015, 0.213}, {0.035, 0.167}, {0.065, 0.0576}},
+       {},
+       kNaN,
+       {}},
+      {"collisions_3d",
+       "collision_head_on_3d",
+       "collision_head_on_3d.toml",
+       PaperRunKind::kCollision,
+       "Figs 21-22",
+       {{0.001, 1.67},
+        {0.004, 0.63},
+        {0.0058, 0.16},
+        {0.0077, 0.32},
+        {0.0105, 0.058},
         {0.0128, 0.14}},
-       {}, kNaN, {}},
-      {"collisions_3d", "collision_off_center_3d", "collision_off_center_3d.toml",
-       PaperRunKind::kCollision, "Figs 23-24",
-       {{0.0015, 1.0}, {0.0045, 0.65}, {0.0058, 0.64}, {0.007, 0.34}, {0.009, 0.35},
+       {},
+       kNaN,
+       {}},
+      {"collisions_3d",
+       "collision_off_center_3d",
+       "collision_off_center_3d.toml",
+       PaperRunKind::kCollision,
+       "Figs 23-24",
+       {{0.0015, 1.0},
+        {0.0045, 0.65},
+        {0.0058, 0.64},
+        {0.007, 0.34},
+        {0.009, 0.35},
         {0.0115, 0.19}},
-       {}, kNaN, {}},
+       {},
+       kNaN,
+       {}},
   };
   return runs;
 }
@@ -129,10 +180,10 @@ const ShapeRun* shape_run(const std::string& name) {
   return nullptr;
 }
 
-constexpr double kAspectTolerance = 0.02;       // square, cube: final aspect within 2 % of 1
-constexpr double kVolumeDriftTarget = 0.01;     // collisions
-constexpr double kAngularDriftTarget = 0.01;    // off-center collisions, of |L0|
-constexpr double kFlyingRadius = 2.0;           // in dx
+constexpr double kAspectTolerance = 0.02;     // square, cube: final aspect within 2 % of 1
+constexpr double kVolumeDriftTarget = 0.01;   // collisions
+constexpr double kAngularDriftTarget = 0.01;  // off-center collisions, of |L0|
+constexpr double kFlyingRadius = 2.0;         // in dx
 constexpr int kCollisionStripPanels = 6;
 
 // ---------------------------------------------------------------------------------------------
@@ -363,7 +414,9 @@ void pick_strip(const Case& c, const ShapeRun& paper, PaperRunResult& r) {
     for (const auto& entry : fs::directory_iterator(snapshots, ec)) {
       if (entry.path().extension() != ".png") continue;
       const std::string stem = entry.path().stem().string();
-      if (stem.size() != 6 || !std::all_of(stem.begin(), stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) continue;
+      if (stem.size() != 6 ||
+          !std::all_of(stem.begin(), stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+        continue;
       last = std::max(last, std::stol(stem));
     }
   }
@@ -391,9 +444,9 @@ void pick_strip(const Case& c, const ShapeRun& paper, PaperRunResult& r) {
     r.strip.push_back({want.time, frame_time(k), png, want.label});
   }
   if (!missing.empty()) {
-    r.strip_note = fmt::format("no snapshot near t = {} (the run {} at {:.2f} ms)",
-                               fmt::join(missing, ", "),
-                               r.completed ? "ends" : "stopped", 1e3 * end);
+    r.strip_note =
+        fmt::format("no snapshot near t = {} (the run {} at {:.2f} ms)", fmt::join(missing, ", "),
+                    r.completed ? "ends" : "stopped", 1e3 * end);
   }
 }
 
@@ -430,7 +483,8 @@ std::vector<const PaperRunResult*> runs_of(const PaperValidation& v, const std::
   return out;
 }
 
-std::string frequency_label(const FrequencyGroup& g, const std::vector<const PaperRunResult*>& runs) {
+std::string frequency_label(const FrequencyGroup& g,
+                            const std::vector<const PaperRunResult*>& runs) {
   if (runs.empty()) return g.group;
   const PaperRunSpec& s = runs.front()->spec;
   const double r_dx = s.radius / s.spacing;
@@ -497,11 +551,12 @@ std::string nearest_text(const PaperRunResult& r) {
 std::vector<TargetRow> target_rows(const PaperValidation& v) {
   std::vector<TargetRow> rows;
   for (const FrequencySummary& s : frequency_summaries(v)) {
-    rows.push_back({"max \\|rel. error\\| of omega, " + s.label,
-                    fmt::format("{} ({} of {} runs fitted)", num(s.max_abs_error), s.fitted, s.runs),
-                    fmt::format("<= {:g} ({})", s.target,
-                                s.target_is_paper ? "paper" : "our goal; the paper has no number"),
-                    status_word(s.met)});
+    rows.push_back(
+        {"max \\|rel. error\\| of omega, " + s.label,
+         fmt::format("{} ({} of {} runs fitted)", num(s.max_abs_error), s.fitted, s.runs),
+         fmt::format("<= {:g} ({})", s.target,
+                     s.target_is_paper ? "paper" : "our goal; the paper has no number"),
+         status_word(s.met)});
   }
   for (const PaperRunResult& r : v.runs) {
     if (r.spec.kind == PaperRunKind::kRelaxation) {
@@ -549,7 +604,8 @@ PlotSeries rayleigh_curve(int dim, double density, double radius, double lo, dou
 
 std::optional<PlotSpec> frequency_plot(const PaperValidation& v, int dim) {
   PlotSpec spec;
-  spec.title = fmt::format("{}D oscillating drop: frequency of mode 2 against surface tension", dim);
+  spec.title =
+      fmt::format("{}D oscillating drop: frequency of mode 2 against surface tension", dim);
   spec.x_label = "surface tension sigma (N/m)";
   spec.y_label = "omega (rad/s)";
   spec.legend = PlotSpec::kBottomRight;
@@ -635,7 +691,8 @@ std::optional<PlotSpec> collision_aspect_plot(const PaperValidation& v) {
     const PaperRunResult* r = find_run(v, name);
     if (r == nullptr || r->aspect_time.empty()) continue;
     PlotSeries s;
-    s.label = fmt::format("ours, {}D head-on{}", r->spec.dimension, r->completed ? "" : " (failed)");
+    s.label =
+        fmt::format("ours, {}D head-on{}", r->spec.dimension, r->completed ? "" : " (failed)");
     s.style = PlotSeries::kLine;
     s.colour = index++;
     for (std::size_t k = 0; k < r->aspect_time.size(); ++k) {
@@ -688,37 +745,38 @@ void md_frequency(std::string& md, const PaperValidation& v) {
     if (!has_group(v, g.group)) continue;
     const auto runs = runs_of(v, g.group);
     md += fmt::format("### {}\n\n", frequency_label(g, runs));
-    md += "| sigma (N/m) | omega fit (rad/s) | +- | omega theory (rad/s) | rel. error | "
-          "damping fit (1/s) | +- | viscous theory (1/s) | periods | particles | wall (s) | "
-          "status |\n";
+    md +=
+        "| sigma (N/m) | omega fit (rad/s) | +- | omega theory (rad/s) | rel. error | "
+        "damping fit (1/s) | +- | viscous theory (1/s) | periods | particles | wall (s) | "
+        "status |\n";
     md += "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const PaperRunResult* r : runs) {
       const bool fit = r->completed && r->analysis && r->analysis->fit;
       const DampedFit* f = fit ? &*r->analysis->fit : nullptr;
       std::string status = run_status(*r);
       if (r->completed && !fit) {
-        status += "; no frequency: " +
-                  shorten(r->analysis ? r->analysis->fit_error : r->analysis_error);
+        status +=
+            "; no frequency: " + shorten(r->analysis ? r->analysis->fit_error : r->analysis_error);
       }
-      md += fmt::format(
-          "| {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-          r->spec.surface_tension, f ? num(f->omega, "{:.2f}") : "-",
-          f ? num(f->omega_sigma, "{:.2g}") : "-",
-          r->analysis ? num(r->analysis->omega_theory, "{:.2f}") : "-",
-          fit ? num(r->analysis->rel_error(), "{:+.4f}") : "-", f ? num(f->gamma, "{:.3g}") : "-",
-          f ? num(f->gamma_sigma, "{:.2g}") : "-",
-          r->analysis ? num(r->analysis->damping_rate_theory, "{:.3g}") : "-",
-          f ? num(f->periods, "{:.2f}") : "-", r->particles > 0 ? fmt::format("{}", r->particles) : "-",
-          num(r->wall_seconds, "{:.0f}"), md_cell(status));
+      md += fmt::format("| {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                        r->spec.surface_tension, f ? num(f->omega, "{:.2f}") : "-",
+                        f ? num(f->omega_sigma, "{:.2g}") : "-",
+                        r->analysis ? num(r->analysis->omega_theory, "{:.2f}") : "-",
+                        fit ? num(r->analysis->rel_error(), "{:+.4f}") : "-",
+                        f ? num(f->gamma, "{:.3g}") : "-", f ? num(f->gamma_sigma, "{:.2g}") : "-",
+                        r->analysis ? num(r->analysis->damping_rate_theory, "{:.3g}") : "-",
+                        f ? num(f->periods, "{:.2f}") : "-",
+                        r->particles > 0 ? fmt::format("{}", r->particles) : "-",
+                        num(r->wall_seconds, "{:.0f}"), md_cell(status));
     }
     for (const FrequencySummary& s : frequency_summaries(v)) {
       if (s.group != g.group) continue;
       md += fmt::format(
           "\n**Max |rel. error| {} against {} {:g}: {}**{}\n\n", num(s.max_abs_error),
           s.target_is_paper ? "the paper's" : "our goal of", s.target, status_word(s.met),
-          s.fitted < s.runs ? fmt::format(" ({} of {} runs have no frequency)", s.runs - s.fitted,
-                                          s.runs)
-                            : "");
+          s.fitted < s.runs
+              ? fmt::format(" ({} of {} runs have no frequency)", s.runs - s.fitted, s.runs)
+              : "");
     }
   }
   if (has_group(v, "frequency_2d_798") && has_group(v, "frequency_2d_3224")) {
@@ -731,9 +789,10 @@ void md_frequency(std::string& md, const PaperValidation& v) {
 
 void md_speeds(std::string& md, const PaperRunResult& r, const char* figures) {
   if (r.speeds.empty()) return;
-  md += fmt::format("Largest particle speed at the paper's times ({}; diagnostics row nearest "
-                    "each time):\n\n",
-                    figures);
+  md += fmt::format(
+      "Largest particle speed at the paper's times ({}; diagnostics row nearest "
+      "each time):\n\n",
+      figures);
   md += "| t (ms) | row t (ms) | ours (m/s) | paper (m/s) | ours / paper |\n";
   md += "|---:|---:|---:|---:|---:|\n";
   for (const TimedValue& s : r.speeds) {
@@ -794,26 +853,28 @@ void md_relaxation(std::string& md, const PaperValidation& v) {
                          : "",
         md_cell(run_status(r)), kFlyingRadius);
     md += "| quantity | ours | paper | target | status |\n|---|---:|---|---|---|\n";
-    md += fmt::format("| aspect ratio at the end (t = {} ms) | {} | {} at equilibrium | within 2 "
-                      "% of 1 | {} |\n",
-                      num(1e3 * r.final_time, "{:.2f}"), num(r.final_aspect_ratio, "{:.4f}"),
-                      square ? "circle" : "sphere", final_aspect_status(r));
+    md += fmt::format(
+        "| aspect ratio at the end (t = {} ms) | {} | {} at equilibrium | within 2 "
+        "% of 1 | {} |\n",
+        num(1e3 * r.final_time, "{:.2f}"), num(r.final_aspect_ratio, "{:.4f}"),
+        square ? "circle" : "sphere", final_aspect_status(r));
     md_energy_rows(md, r);
     md_flying_rows(md, r);
     md += "\n";
     if (!r.diagnostics_error.empty()) md += "diagnostics.csv: " + r.diagnostics_error + "\n\n";
     md_speeds(md, r, paper ? paper->figures : "");
-    md += fmt::format("Snapshots at {}; under each panel the frame's time and the paper's shape "
-                      "there ({}).\n\n",
-                      square ? "t = 0, 0.4, 1.1, 2.2, 3.4 and 4.5 ms (0.4 ms and 1.1 ms from the "
-                               "text; then quarter periods of the n = 4 corner mode, T = 4.5 ms)"
-                             : "the times of Figs 19-20, t = 0, 0.5, 1, 1.5 and 4 ms, as a "
-                               "mid-plane slice",
-                      "the paper's text gives the sequence " +
-                          std::string(square ? "flower, non-equilibrium circle, diamond, "
-                                               "round-corner square, circle"
-                                             : "dumbbell, non-equilibrium sphere, diamond, "
-                                               "sphere at equilibrium"));
+    md += fmt::format(
+        "Snapshots at {}; under each panel the frame's time and the paper's shape "
+        "there ({}).\n\n",
+        square ? "t = 0, 0.4, 1.1, 2.2, 3.4 and 4.5 ms (0.4 ms and 1.1 ms from the "
+                 "text; then quarter periods of the n = 4 corner mode, T = 4.5 ms)"
+               : "the times of Figs 19-20, t = 0, 0.5, 1, 1.5 and 4 ms, as a "
+                 "mid-plane slice",
+        "the paper's text gives the sequence " +
+            std::string(square ? "flower, non-equilibrium circle, diamond, "
+                                 "round-corner square, circle"
+                               : "dumbbell, non-equilibrium sphere, diamond, "
+                                 "sphere at equilibrium"));
     md_strip(md, r);
   }
 }
@@ -864,12 +925,11 @@ void md_collisions(std::string& md, const PaperValidation& v) {
           "| - | |\n",
           1e3 * t.time, t.reached ? num(t.value, "{:.3f}") : "not reached", t.paper);
     }
-    md += fmt::format("| volume drift max \\|V/V0 - 1\\| | {} | {} | <= 1 % | {} |\n",
-                      a ? percent(a->volume_drift) : "-",
-                      r.spec.name == "collision_head_on_2d"
-                          ? "\"approximately constant\" (Fig 16)"
-                          : "-",
-                      volume_status(r));
+    md += fmt::format(
+        "| volume drift max \\|V/V0 - 1\\| | {} | {} | <= 1 % | {} |\n",
+        a ? percent(a->volume_drift) : "-",
+        r.spec.name == "collision_head_on_2d" ? "\"approximately constant\" (Fig 16)" : "-",
+        volume_status(r));
     md += fmt::format("| linear momentum drift max \\|P - P0\\| (kg m/s{}) | {} | - | - | |\n",
                       r.spec.dimension == 2 ? " per m" : "",
                       a ? num(a->momentum_drift, "{:.3e}") : "-");
@@ -893,13 +953,14 @@ void md_collisions(std::string& md, const PaperValidation& v) {
 
 void md_runs(std::string& md, const PaperValidation& v) {
   md += "## Runs\n\n";
-  md += fmt::format("Each a child `meniscus run CASE --set ... --out {}/NAME --threads 1 --quiet`, "
-                    "its output in NAME/log.txt; at most {} at a time. Estimated cost from {:.3g} "
-                    "(2D) and {:.3g} (3D) particle-steps/s per core.\n\n",
-                    v.runs_dir.generic_string(), v.jobs, kParticleStepsPerSecond2d,
-                    kParticleStepsPerSecond3d);
-  md += "| run | case | --set | particles | steps | end (ms) | est. (s) | wall (s) | status | "
-        "revision |\n|---|---|---|---:|---:|---:|---:|---:|---|---|\n";
+  md += fmt::format(
+      "Each a child `meniscus run CASE --set ... --out {}/NAME --threads 1 --quiet`, "
+      "its output in NAME/log.txt; at most {} at a time. Estimated cost from {:.3g} "
+      "(2D) and {:.3g} (3D) particle-steps/s per core.\n\n",
+      v.runs_dir.generic_string(), v.jobs, kParticleStepsPerSecond2d, kParticleStepsPerSecond3d);
+  md +=
+      "| run | case | --set | particles | steps | end (ms) | est. (s) | wall (s) | status | "
+      "revision |\n|---|---|---|---:|---:|---:|---:|---:|---|---|\n";
   for (const PaperRunResult& r : v.runs) {
     md += fmt::format("| {} | {} | `{}` | {} | {} | {:g} | {:.0f} | {} | {} | {} |\n", r.spec.name,
                       r.spec.case_file.filename().string(),
@@ -964,14 +1025,13 @@ J run_json(const PaperRunResult& r) {
   if (s.kind != PaperRunKind::kFrequency) {
     j["final_aspect_ratio"] = jnum(r.final_aspect_ratio);
     j["final_time"] = jnum(r.final_time);
-    j["kinetic_energy"] = {{"start", jnum(r.kinetic.start)},
-                           {"max", jnum(r.kinetic.max)},
-                           {"max_time", jnum(r.kinetic.max_time)},
-                           {"end", jnum(r.kinetic.end)},
-                           {"envelope_ratio", jnum(r.kinetic.envelope_ratio)},
-                           {"decaying", std::isfinite(r.kinetic.envelope_ratio)
-                                            ? J(r.kinetic.decaying())
-                                            : J()}};
+    j["kinetic_energy"] = {
+        {"start", jnum(r.kinetic.start)},
+        {"max", jnum(r.kinetic.max)},
+        {"max_time", jnum(r.kinetic.max_time)},
+        {"end", jnum(r.kinetic.end)},
+        {"envelope_ratio", jnum(r.kinetic.envelope_ratio)},
+        {"decaying", std::isfinite(r.kinetic.envelope_ratio) ? J(r.kinetic.decaying()) : J()}};
     if (s.kind == PaperRunKind::kCollision) {
       j["max_elongation"] = jnum(r.max_elongation);
       j["max_elongation_time"] = jnum(r.max_elongation_time);
@@ -982,14 +1042,14 @@ J run_json(const PaperRunResult& r) {
     j["aspect_ratio_at_paper_times"] = timed_json(r.aspects);
     j["diagnostics_error"] = r.diagnostics_error.empty() ? J() : J(r.diagnostics_error);
     if (r.flying) {
-      j["flying"] = {{"frame", r.flying_frame.generic_string()},
-                     {"particles", r.flying->particles},
-                     {"flying", r.flying->flying},
-                     {"radius", r.flying->radius},
-                     {"radius_in_spacings", kFlyingRadius},
-                     {"max_nearest_distance", jnum(r.flying->max_nearest_distance)},
-                     {"max_nearest_distance_in_spacings",
-                      jnum(r.flying->max_nearest_distance / s.spacing)}};
+      j["flying"] = {
+          {"frame", r.flying_frame.generic_string()},
+          {"particles", r.flying->particles},
+          {"flying", r.flying->flying},
+          {"radius", r.flying->radius},
+          {"radius_in_spacings", kFlyingRadius},
+          {"max_nearest_distance", jnum(r.flying->max_nearest_distance)},
+          {"max_nearest_distance_in_spacings", jnum(r.flying->max_nearest_distance / s.spacing)}};
     } else {
       j["flying"] = J();
     }
@@ -1032,8 +1092,8 @@ std::vector<std::string> selected_paper_groups(const PaperPlanOptions& o) {
   const auto& all = paper_validation_groups();
   for (const std::string& g : o.only) {
     if (std::find(all.begin(), all.end(), g) == all.end()) {
-      throw std::invalid_argument(fmt::format("unknown group `{}`: expected one of {}", g,
-                                              fmt::join(all, ", ")));
+      throw std::invalid_argument(
+          fmt::format("unknown group `{}`: expected one of {}", g, fmt::join(all, ", ")));
     }
   }
   std::vector<std::string> out;
@@ -1101,25 +1161,26 @@ double estimated_wall_seconds(const std::vector<PaperRunSpec>& plan, int jobs) {
 }
 
 std::string paper_plan_text(const std::vector<PaperRunSpec>& plan, int jobs) {
-  std::string out = fmt::format("{:<34} {:<32} {:>3} {:>9} {:>9} {:>8} {:>10} {:>9}\n", "run",
-                                "case", "dim", "particles", "end (ms)", "steps",
-                                "part.-steps", "est. (s)");
+  std::string out =
+      fmt::format("{:<34} {:<32} {:>3} {:>9} {:>9} {:>8} {:>10} {:>9}\n", "run", "case", "dim",
+                  "particles", "end (ms)", "steps", "part.-steps", "est. (s)");
   double total = 0.0, seconds = 0.0;
   for (const PaperRunSpec& s : plan) {
     out += fmt::format("{:<34} {:<32} {:>3} {:>9.0f} {:>9.2f} {:>8.0f} {:>10.3g} {:>9.0f}\n",
-                       s.name, s.case_file.filename().string(), s.dimension,
-                       s.estimated_particles, 1e3 * s.end_time, s.estimated_steps(),
-                       s.particle_steps(), s.estimated_seconds());
+                       s.name, s.case_file.filename().string(), s.dimension, s.estimated_particles,
+                       1e3 * s.end_time, s.estimated_steps(), s.particle_steps(),
+                       s.estimated_seconds());
     total += s.particle_steps();
     seconds += s.estimated_seconds();
   }
   const double wall = estimated_wall_seconds(plan, jobs);
   out += fmt::format(
-      "total: {} runs, {:.3g} particle-steps, about {:.0f} core-seconds; about {:.0f} s ({:.1f} h) "
+      "total: {} run{}, {:.3g} particle-steps, about {:.0f} core-seconds; about {:.0f} s ({:.1f} "
+      "h) "
       "of wall time at {} at a time (estimate at {:.3g} (2D) and {:.3g} (3D) particle-steps/s "
       "per core)\n",
-      plan.size(), total, seconds, wall, wall / 3600.0, jobs, kParticleStepsPerSecond2d,
-      kParticleStepsPerSecond3d);
+      plan.size(), plan.size() == 1 ? "" : "s", total, seconds, wall, wall / 3600.0, jobs,
+      kParticleStepsPerSecond2d, kParticleStepsPerSecond3d);
   return out;
 }
 
@@ -1151,8 +1212,8 @@ bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string
   return true;
 }
 
-PaperRunResult collect_paper_run(const PaperRunSpec& spec, const fs::path& run_dir,
-                                 int exit_code, bool reused) {
+PaperRunResult collect_paper_run(const PaperRunSpec& spec, const fs::path& run_dir, int exit_code,
+                                 bool reused) {
   PaperRunResult r;
   r.spec = spec;
   r.dir = run_dir;
@@ -1275,9 +1336,10 @@ std::string paper_markdown(const PaperValidation& v) {
         v.options.quick_3d_end_fraction);
   }
   if (!v.options.only.empty()) {
-    md += fmt::format("**Only the groups {} were run (`--only`)**; the other sections of the "
-                      "full report are absent.\n\n",
-                      fmt::join(v.groups, ", "));
+    md += fmt::format(
+        "**Only the groups {} were run (`--only`)**; the other sections of the "
+        "full report are absent.\n\n",
+        fmt::join(v.groups, ", "));
   }
   md += "## Targets\n\n| check | ours | target | status |\n|---|---|---|---|\n";
   for (const TargetRow& t : target_rows(v)) {
@@ -1299,7 +1361,10 @@ std::string paper_markdown(const PaperValidation& v) {
   md_relaxation(md, v);
   md_collisions(md, v);
   if (find_run(v, "collision_head_on_2d") || find_run(v, "collision_head_on_3d")) {
-    md += "![aspect ratio of the head-on collisions](dynamics/collision_aspect_ratio.png)\n\n";
+    md += "![aspect ratio of the head-on collisions](dynamics/collision_aspect_ratio.png)\n\n"
+          "Until the drops have merged, largest / smallest extent is that of the pair side by "
+          "side (about 2 at the start); the paper's 2.33 is the merged drop stretched across the "
+          "approach.\n\n";
   }
   md_runs(md, v);
   return md;
@@ -1326,18 +1391,18 @@ std::string paper_json(const PaperValidation& v) {
     J runs = J::array();
     for (const PaperRunResult* r : runs_of(v, s.group)) {
       const bool fit = r->completed && r->analysis && r->analysis->fit;
-      runs.push_back({{"name", r->spec.name},
-                      {"surface_tension", r->spec.surface_tension},
-                      {"status", r->completed ? "complete" : "failed"},
-                      {"omega", fit ? J(r->analysis->fit->omega) : J()},
-                      {"omega_uncertainty", fit ? J(r->analysis->fit->omega_sigma) : J()},
-                      {"omega_theory", r->analysis ? jnum(r->analysis->omega_theory) : J()},
-                      {"rel_error", fit ? jnum(r->analysis->rel_error()) : J()},
-                      {"damping_rate", fit ? J(r->analysis->fit->gamma) : J()},
-                      {"damping_rate_uncertainty", fit ? J(r->analysis->fit->gamma_sigma) : J()},
-                      {"damping_rate_theory",
-                       r->analysis ? jnum(r->analysis->damping_rate_theory) : J()},
-                      {"wall_seconds", jnum(r->wall_seconds)}});
+      runs.push_back(
+          {{"name", r->spec.name},
+           {"surface_tension", r->spec.surface_tension},
+           {"status", r->completed ? "complete" : "failed"},
+           {"omega", fit ? J(r->analysis->fit->omega) : J()},
+           {"omega_uncertainty", fit ? J(r->analysis->fit->omega_sigma) : J()},
+           {"omega_theory", r->analysis ? jnum(r->analysis->omega_theory) : J()},
+           {"rel_error", fit ? jnum(r->analysis->rel_error()) : J()},
+           {"damping_rate", fit ? J(r->analysis->fit->gamma) : J()},
+           {"damping_rate_uncertainty", fit ? J(r->analysis->fit->gamma_sigma) : J()},
+           {"damping_rate_theory", r->analysis ? jnum(r->analysis->damping_rate_theory) : J()},
+           {"wall_seconds", jnum(r->wall_seconds)}});
     }
     frequency.push_back({{"group", s.group},
                          {"label", s.label},
@@ -1371,8 +1436,9 @@ std::string paper_summary_text(const PaperValidation& v) {
     reused += r.reused;
     failed += !r.completed;
   }
-  std::string out = fmt::format("validate-paper: {} runs ({} reused, {} failed) in {:.0f} s\n",
-                                v.runs.size(), reused, failed, v.total_seconds);
+  std::string out =
+      fmt::format("validate-paper: {} run{} ({} reused, {} failed) in {:.0f} s\n", v.runs.size(),
+                  v.runs.size() == 1 ? "" : "s", reused, failed, v.total_seconds);
   for (const TargetRow& t : target_rows(v)) {
     const std::string check = unescape_pipes(t.check);
     out += fmt::format("  {}: {} (target {}): {}\n", check, t.ours, t.target, t.status);
@@ -1421,8 +1487,8 @@ std::vector<fs::path> write_paper_validation(const fs::path& dir, PaperValidatio
       put(figures / file, strip_png_document(panels, options));
       r.strip_png = fs::path("dynamics") / file;
     } catch (const std::exception& e) {
-      r.strip_note += (r.strip_note.empty() ? "" : "; ") + std::string("strip not written: ") +
-                      e.what();
+      r.strip_note +=
+          (r.strip_note.empty() ? "" : "; ") + std::string("strip not written: ") + e.what();
     }
   }
   put(dir / "dynamics.md", paper_markdown(v));

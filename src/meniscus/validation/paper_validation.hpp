@@ -101,10 +101,10 @@ bool reusable_run(const PaperRunSpec& spec, const std::filesystem::path& run_dir
 
 // A value read at a time: the diagnostics row nearest it.
 struct TimedValue {
-  double time = 0.0;                                         // asked
+  double time = 0.0;                                           // asked
   double row_time = std::numeric_limits<double>::quiet_NaN();  // of the row used
   double value = std::numeric_limits<double>::quiet_NaN();
-  double paper = std::numeric_limits<double>::quiet_NaN();   // the paper's value there
+  double paper = std::numeric_limits<double>::quiet_NaN();  // the paper's value there
   bool reached = false;  // the record reaches the time (within one step)
 };
 
@@ -121,7 +121,7 @@ struct StripFrame {
   double time = 0.0;        // asked
   double frame_time = 0.0;  // of the picture used: k * output.every (the last at the end)
   std::filesystem::path png;
-  std::string label;        // the paper's shape there, or empty
+  std::string label;  // the paper's shape there, or empty
 };
 
 struct PaperRunResult {
@@ -178,7 +178,7 @@ PaperRunResult collect_paper_run(const PaperRunSpec& spec, const std::filesystem
 
 struct PaperValidation {
   PaperPlanOptions options;
-  std::vector<std::string> groups;  // selected, in report order
+  std::vector<std::string> groups;   // selected, in report order
   std::vector<PaperRunResult> runs;  // in plan order
   std::filesystem::path runs_dir;
   std::string command;  // the command line that made it
@@ -190,8 +190,8 @@ struct PaperValidation {
 // One resolution of the oscillating drop, summarised against its target.
 struct FrequencySummary {
   std::string group;
-  std::string label;      // "2D, R/dx = 16 (paper: 798 particles)"
-  double target = 0.0;    // max |relative error|: the paper's, or our goal for 12878
+  std::string label;    // "2D, R/dx = 16 (paper: 798 particles)"
+  double target = 0.0;  // max |relative error|: the paper's, or our goal for 12878
   bool target_is_paper = true;
   std::size_t runs = 0, fitted = 0;  // completed runs with a frequency
   double max_abs_error = std::numeric_limits<double>::quiet_NaN();

@@ -19,8 +19,8 @@ std::vector<std::string> caption_lines(const std::string& caption) {
   std::size_t start = 0;
   while (start <= caption.size()) {
     const std::size_t end = caption.find('\n', start);
-    lines.push_back(caption.substr(start, end == std::string::npos ? std::string::npos
-                                                                   : end - start));
+    lines.push_back(
+        caption.substr(start, end == std::string::npos ? std::string::npos : end - start));
     if (end == std::string::npos) break;
     start = end + 1;
   }
@@ -46,10 +46,10 @@ CairoSurfacePtr render(const std::vector<StripPanel>& panels, const StripOptions
     CairoSurfacePtr s(cairo_image_surface_create_from_png(p.png.c_str()), &cairo_surface_destroy);
     const cairo_status_t status = cairo_surface_status(s.get());
     if (status != CAIRO_STATUS_SUCCESS) {
-      throw IoError(p.png,
-                    status == CAIRO_STATUS_FILE_NOT_FOUND ? "no such file"
-                                                          : cairo_status_to_string(status),
-                    "read");
+      throw IoError(
+          p.png,
+          status == CAIRO_STATUS_FILE_NOT_FOUND ? "no such file" : cairo_status_to_string(status),
+          "read");
     }
     if (cairo_image_surface_get_width(s.get()) <= 0 ||
         cairo_image_surface_get_height(s.get()) <= 0) {
@@ -107,7 +107,8 @@ CairoSurfacePtr render(const std::vector<StripPanel>& panels, const StripOptions
     cairo_rectangle(cr.get(), r.x, r.y, r.width, r.height);
     cairo_clip(cr.get());
     cairo_translate(cr.get(), r.x, r.y);
-    cairo_scale(cr.get(), r.width / static_cast<double>(cairo_image_surface_get_width(pictures[k].get())),
+    cairo_scale(cr.get(),
+                r.width / static_cast<double>(cairo_image_surface_get_width(pictures[k].get())),
                 r.height / static_cast<double>(cairo_image_surface_get_height(pictures[k].get())));
     cairo_set_source_surface(cr.get(), pictures[k].get(), 0, 0);
     cairo_pattern_set_filter(cairo_get_source(cr.get()), CAIRO_FILTER_GOOD);
@@ -144,8 +145,7 @@ Strip compose_strip(const std::vector<StripPanel>& panels, const StripOptions& o
   return strip;
 }
 
-std::string strip_png_document(const std::vector<StripPanel>& panels,
-                               const StripOptions& options) {
+std::string strip_png_document(const std::vector<StripPanel>& panels, const StripOptions& options) {
   std::vector<StripRect> rects;
   const CairoSurfacePtr surface = render(panels, options, rects);
   return encode_png(surface.get(), "snapshot strip");
