@@ -9,4 +9,4 @@ $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends \
   build-essential g++-12 cmake ninja-build git pkg-config ca-certificates \
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev libcairo2-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev python3
