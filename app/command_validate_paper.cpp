@@ -90,12 +90,12 @@ void run_all(const std::vector<PaperRunSpec>& plan, std::vector<Pending> pending
     running.erase(it);
     ++done;
     const PaperRunSpec& s = plan[p.index];
-    say(fmt::format("[{}/{}] {}: {} in {:.0f} s (estimated {:.0f} s)\n", done, pending.size(),
-                    s.name,
-                    e.exit_code == 0 ? std::string("complete")
-                                     : fmt::format("failed (exit {}), see {}", e.exit_code,
-                                                   (p.dir / "log.txt").string()),
-                    seconds, s.estimated_seconds()));
+    say(fmt::format(
+        "[{}/{}] {}: {} in {:.0f} s (estimated {:.0f} s)\n", done, pending.size(), s.name,
+        e.exit_code == 0
+            ? std::string("complete")
+            : fmt::format("failed (exit {}), see {}", e.exit_code, (p.dir / "log.txt").string()),
+        seconds, s.estimated_seconds()));
   };
   try {
     while (done < pending.size()) {
@@ -159,7 +159,8 @@ void register_validate_paper(CLI::App& app, Commands& commands) {
     const int jobs = o->jobs > 0 ? o->jobs : cores;
     const fs::path runs_dir = o->runs;
     say(fmt::format("validate-paper{}: groups {}; runs in {}, report in {}\n",
-                    o->quick ? " (quick)" : "", fmt::join(groups, ", "), runs_dir.string(), o->out));
+                    o->quick ? " (quick)" : "", fmt::join(groups, ", "), runs_dir.string(),
+                    o->out));
 
     std::vector<int> exit_codes(plan.size(), 0);
     std::vector<bool> reused(plan.size(), false);

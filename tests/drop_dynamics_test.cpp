@@ -1,8 +1,8 @@
 // Drops under surface tension in the default suite, reduced from the paper's benchmarks so they
-// run in about a minute: the static Laplace pressure in 2D, and the mode-2 frequency of
+// run in about two minutes: the static Laplace pressure in 2D and 3D, and the mode-2 frequency of
 // a 2D drop at R = 32 dx started with a mode-2 velocity from the round drop. Targets this code
-// does not meet yet (the paper's 798-particle and reduced 3D frequencies, the 3D static drop
-// within 5 % at an affordable size) are "validation"-label tests in tests/validation/, with
+// does not meet yet (the paper's 798-particle and reduced 3D frequencies) are "validation"-label
+// tests in tests/validation/, with
 // the numbers in docs/validation.md.
 #include <gtest/gtest.h>
 
@@ -21,6 +21,11 @@ using testing::surface_drop_case;
 
 TEST(DropDynamics, StaticDropHoldsTheLaplacePressure2d) {
   expect_laplace_pressure<2>(4.0e-3, 2.5e-4, 2.0e-3);
+}
+
+TEST(DropDynamics, StaticDropHoldsTheLaplacePressure3d) {
+  // R = 12 dx, about 7200 particles, 0.6 ms (two acoustic crossings of the drop).
+  expect_laplace_pressure<3>(3.0e-3, 2.5e-4, 6.0e-4);
 }
 
 TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {

@@ -142,7 +142,7 @@ TEST(SurfaceForce, PiecesFollowContact) {
   c.bodies.push_back(b);
   Simulation<2> apart(c, fill_bodies<2>(c));
   EXPECT_EQ(apart.pieces().count(), 2u);
-  c.bodies[1].center = {2.0e-3 + 0.25e-3, 0.0};  // rims a spacing apart: in contact
+  c.bodies[1].center = {2.0e-3 + 0.05e-3, 0.0};  // outer layers 1.2 dx apart: in contact
   Simulation<2> touching(c, fill_bodies<2>(c));
   EXPECT_EQ(touching.pieces().count(), 1u);
 }

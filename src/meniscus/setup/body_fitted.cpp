@@ -78,15 +78,17 @@ std::vector<Vec<Dim>> layered_points(const Shape<Dim>& shape, double dx) {
   for (long k = 1; k <= layers; ++k) {
     const double r = static_cast<double>(k) * dr;
     if constexpr (Dim == 2) {
-      // An even count, rings staggered by half a spacing: symmetric about both axes.
-      const long n = std::max(2L, 2 * std::lround(pi * r * dr / (dx * dx)));
+      // Spaced dx along the ring, so that each particle carries the interface patch dx that
+      // Eq 7's force per particle assumes; an even count, rings staggered by half a spacing:
+      // symmetric about both axes.
+      const long n = std::max(2L, 2 * std::lround(pi * r / dx));
       const double phase = (k % 2 == 0) ? 0.5 : 0.0;
       for (long j = 0; j < n; ++j) {
         const double t = 2.0 * pi * (static_cast<double>(j) + phase) / static_cast<double>(n);
         points.push_back(Vec<2>(r * std::cos(t), r * std::sin(t)).cwiseProduct(stretch));
       }
     } else {
-      const long n = std::max(1L, std::lround(4.0 * pi * r * r * dr / (dx * dx * dx)));
+      const long n = std::max(1L, std::lround(4.0 * pi * r * r / (dx * dx)));  // dx^2 each
       const double golden = pi * (3.0 - std::sqrt(5.0));
       // A different orientation per shell, so that poles and seams do not line up radially.
       const Eigen::Matrix3d turn =

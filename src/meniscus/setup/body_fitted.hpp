@@ -16,9 +16,10 @@
 //
 // fill = "relaxed" (the default): concentric layers instead, a particle at the centre and K = round(R/dx - 1/2)
 // rings / shells of the circle / sphere of the same volume, R = (prod semi_axes)^(1/Dim), at
-// radii k dr, dr = (R - dx/2) / K, each with as many points as its annulus / shell has volumes
-// dx^Dim (2D: an even number, equally spaced, rings staggered, symmetric about both axes; 3D: a
-// golden-spiral set per shell, each shell turned differently), then stretched onto the shape by
+// radii k dr, dr = (R - dx/2) / K, each with points a spacing dx apart along it, so that every
+// surface particle carries the interface patch dx^(Dim-1) of Eq 7's force per particle (2D: an
+// even number, equally spaced, rings staggered, symmetric about both axes; 3D: a golden-spiral
+// set per shell, each shell turned differently), then stretched onto the shape by
 // x_a -> x_a semi_axis_a / R (volume-preserving). Regular layers under the surface, a hexagonal
 // packing near the centre.
 // Rectangles and boxes are already body-fitted by the lattice (fill.hpp) and keep it.
