@@ -6,8 +6,11 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
+#include <map>
 #include <system_error>
+#include <utility>
 
 #include "meniscus/io/atomic_file.hpp"
 
@@ -49,6 +52,47 @@ ChildExit wait_for_child() {
   e.pid = pid;
   e.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return e;
+}
+
+void run_children(std::size_t count, int jobs,
+                  const std::function<ChildJob(std::size_t index)>& make_job,
+                  const std::function<void(std::size_t index)>& on_start,
+                  const std::function<void(std::size_t index, int exit_code, double seconds,
+                                           std::size_t finished)>& on_finish) {
+  using Clock = std::chrono::steady_clock;
+  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;  // pid -> index, start
+  std::size_t next = 0, done = 0;
+  const auto finish_one = [&]() {
+    const ChildExit e = wait_for_child();
+    const auto it = running.find(e.pid);
+    if (it == running.end()) return;
+    const std::size_t index = it->second.first;
+    const double seconds = std::chrono::duration<double>(Clock::now() - it->second.second).count();
+    running.erase(it);
+    ++done;
+    on_finish(index, e.exit_code, seconds, done);
+  };
+  try {
+    while (done < count) {
+      while (next < count && running.size() < static_cast<std::size_t>(jobs)) {
+        const ChildJob job = make_job(next);
+        const std::filesystem::path dir = job.log.parent_path();
+        if (!dir.empty()) {
+          std::error_code ec;
+          std::filesystem::create_directories(dir, ec);
+          if (ec) throw IoError(dir, ec.message(), "create");
+        }
+        const Clock::time_point start = Clock::now();
+        running[spawn_self(job.arguments, job.log)] = {next, start};
+        if (on_start) on_start(next);
+        ++next;
+      }
+      finish_one();
+    }
+  } catch (...) {
+    while (!running.empty()) finish_one();  // no orphans left running on the way out
+    throw;
+  }
 }
 
 }  // namespace meniscus

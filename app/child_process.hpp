@@ -1,8 +1,10 @@
 #pragma once
-// Child runs of this same program, for meniscus sweep.
+// Child runs of this same program, for meniscus sweep and meniscus validate-paper.
 #include <sys/types.h>
 
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,5 +22,24 @@ struct ChildExit {
 
 // Waits for any child to end (std::system_error when there is none).
 ChildExit wait_for_child();
+
+// One child of run_children: its arguments (argv[1..]) and the log its output goes to.
+struct ChildJob {
+  std::vector<std::string> arguments;
+  std::filesystem::path log;
+};
+
+// Runs `count` children of this program, at most `jobs` at a time, started in the order
+// 0 .. count-1. For each, `make_job(i)` gives its arguments and log; the log's folder is created
+// (IoError when it cannot be), the child started with spawn_self, then `on_start(i)` called (may
+// be empty). As each ends, `on_finish(i, exit_code, seconds, finished)` is called, `finished`
+// being how many have ended so far, this one included. Returns when all have ended. On an
+// exception (from a callback, a folder, a start, a wait) every child still running is waited
+// for, with its on_finish, before the exception goes on: no orphans are left running.
+void run_children(std::size_t count, int jobs,
+                  const std::function<ChildJob(std::size_t index)>& make_job,
+                  const std::function<void(std::size_t index)>& on_start,
+                  const std::function<void(std::size_t index, int exit_code, double seconds,
+                                           std::size_t finished)>& on_finish);
 
 }  // namespace meniscus

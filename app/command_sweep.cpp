@@ -5,10 +5,8 @@
 // DIR/sweep.csv, sweep.md and sweep.png (analysis/sweep.hpp). Exit 1 when any run failed.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cstdio>
 #include <limits>
-#include <map>
 #include <memory>
 #include <thread>
 
@@ -23,7 +21,6 @@ namespace meniscus {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 struct Options {
   std::string case_file;
@@ -57,46 +54,29 @@ std::string validate(const Options& o, const SweepRange& range, std::vector<Run>
 
 // Runs them all, `jobs` at a time, and records their exit codes.
 void run_all(const Options& o, const SweepRange& range, std::vector<Run>& runs, int jobs) {
-  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
-  std::size_t next = 0, done = 0;
-  const auto finish_one = [&]() {
-    const ChildExit e = wait_for_child();
-    const auto it = running.find(e.pid);
-    if (it == running.end()) return;
-    Run& run = runs[it->second.first];
-    run.exit_code = e.exit_code;
-    const double seconds = std::chrono::duration<double>(Clock::now() - it->second.second).count();
-    running.erase(it);
-    ++done;
-    const std::string outcome =
-        e.exit_code == 0
-            ? "complete"
-            : fmt::format("failed (exit {}), see {}", e.exit_code, (run.dir / "log.txt").string());
-    std::printf("%s", fmt::format("[{}/{}] {} = {}: {} in {:.1f} s\n", done, runs.size(), range.key,
-                                  sweep_value_text(run.value), outcome, seconds)
-                          .c_str());
-    std::fflush(stdout);
-  };
-  try {
-    while (done < runs.size()) {
-      while (next < runs.size() && running.size() < static_cast<std::size_t>(jobs)) {
-        Run& run = runs[next];
-        std::error_code ec;
-        fs::create_directories(run.dir, ec);
-        if (ec) throw IoError(run.dir, ec.message(), "create");
+  run_children(
+      runs.size(), jobs,
+      [&](std::size_t i) {
+        const Run& run = runs[i];
         std::vector<std::string> args = {"run", o.case_file};
         for (const auto& s : run.overrides) args.insert(args.end(), {"--set", s});
         args.insert(args.end(),
                     {"--out", run.dir.string(), "--threads", std::to_string(o.threads), "--quiet"});
-        running[spawn_self(args, run.dir / "log.txt")] = {next, Clock::now()};
-        ++next;
-      }
-      finish_one();
-    }
-  } catch (...) {
-    while (!running.empty()) finish_one();  // no orphans left running on the way out
-    throw;
-  }
+        return ChildJob{std::move(args), run.dir / "log.txt"};
+      },
+      {},
+      [&](std::size_t i, int exit_code, double seconds, std::size_t done) {
+        Run& run = runs[i];
+        run.exit_code = exit_code;
+        const std::string outcome = exit_code == 0
+                                        ? "complete"
+                                        : fmt::format("failed (exit {}), see {}", exit_code,
+                                                      (run.dir / "log.txt").string());
+        std::printf("%s", fmt::format("[{}/{}] {} = {}: {} in {:.1f} s\n", done, runs.size(),
+                                      range.key, sweep_value_text(run.value), outcome, seconds)
+                              .c_str());
+        std::fflush(stdout);
+      });
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <map>
 #include <memory>
 #include <thread>
 
@@ -78,46 +77,28 @@ void run_all(const std::vector<PaperRunSpec>& plan, std::vector<Pending> pending
   std::stable_sort(pending.begin(), pending.end(), [&](const Pending& a, const Pending& b) {
     return plan[a.index].estimated_seconds() > plan[b.index].estimated_seconds();
   });
-  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;  // pid -> pending index
-  std::size_t next = 0, done = 0;
-  const auto finish_one = [&]() {
-    const ChildExit e = wait_for_child();
-    const auto it = running.find(e.pid);
-    if (it == running.end()) return;
-    const Pending& p = pending[it->second.first];
-    exit_codes[p.index] = e.exit_code;
-    const double seconds = std::chrono::duration<double>(Clock::now() - it->second.second).count();
-    running.erase(it);
-    ++done;
-    const PaperRunSpec& s = plan[p.index];
-    say(fmt::format(
-        "[{}/{}] {}: {} in {:.0f} s (estimated {:.0f} s)\n", done, pending.size(), s.name,
-        e.exit_code == 0
-            ? std::string("complete")
-            : fmt::format("failed (exit {}), see {}", e.exit_code, (p.dir / "log.txt").string()),
-        seconds, s.estimated_seconds()));
-  };
-  try {
-    while (done < pending.size()) {
-      while (next < pending.size() && running.size() < static_cast<std::size_t>(jobs)) {
-        const Pending& p = pending[next];
+  run_children(
+      pending.size(), jobs,
+      [&](std::size_t i) {
+        const Pending& p = pending[i];
         const PaperRunSpec& s = plan[p.index];
-        std::error_code ec;
-        fs::create_directories(p.dir, ec);
-        if (ec) throw IoError(p.dir, ec.message(), "create");
         std::vector<std::string> args = {"run", s.case_file.string()};
         for (const auto& o : s.overrides) args.insert(args.end(), {"--set", o});
         args.insert(args.end(), {"--out", p.dir.string(), "--threads", "1", "--quiet"});
-        running[spawn_self(args, p.dir / "log.txt")] = {next, Clock::now()};
-        say(fmt::format("started {}\n", s.name));
-        ++next;
-      }
-      finish_one();
-    }
-  } catch (...) {
-    while (!running.empty()) finish_one();  // no orphans left running on the way out
-    throw;
-  }
+        return ChildJob{std::move(args), p.dir / "log.txt"};
+      },
+      [&](std::size_t i) { say(fmt::format("started {}\n", plan[pending[i].index].name)); },
+      [&](std::size_t i, int exit_code, double seconds, std::size_t done) {
+        const Pending& p = pending[i];
+        exit_codes[p.index] = exit_code;
+        const PaperRunSpec& s = plan[p.index];
+        say(fmt::format(
+            "[{}/{}] {}: {} in {:.0f} s (estimated {:.0f} s)\n", done, pending.size(), s.name,
+            exit_code == 0
+                ? std::string("complete")
+                : fmt::format("failed (exit {}), see {}", exit_code, (p.dir / "log.txt").string()),
+            seconds, s.estimated_seconds()));
+      });
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "meniscus/analysis/theory.hpp"
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/io/atomic_file.hpp"
+#include "meniscus/io/csv_fields.hpp"
 
 namespace meniscus {
 namespace {
@@ -22,22 +23,6 @@ namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kAxes[] = {"x", "y", "z"};
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) return fields;
-    start = comma + 1;
-  }
-}
 
 // The lines of the text with their 1-based numbers; `complete` false for a last line without
 // its newline.
@@ -137,15 +122,15 @@ DiagnosticsTable parse_diagnostics_csv(std::string_view text, const fs::path& fi
   DiagnosticsTable t;
   t.file = file;
   std::vector<Line> lines = lines_of(text);
-  while (!lines.empty() && trim(lines.back().text).empty()) lines.pop_back();
-  if (lines.empty() || trim(lines.front().text).empty())
+  while (!lines.empty() && trim_field(lines.back().text).empty()) lines.pop_back();
+  if (lines.empty() || trim_field(lines.front().text).empty())
     throw format_error(file, "line 1: no header");
-  for (const auto name : split_fields(lines.front().text)) t.names.emplace_back(name);
+  for (const auto name : split_csv_fields(lines.front().text)) t.names.emplace_back(name);
   const std::size_t width = t.names.size();
   t.columns.assign(width, {});
   for (std::size_t k = 1; k < lines.size(); ++k) {
     const Line& line = lines[k];
-    const auto fields = split_fields(line.text);
+    const auto fields = split_csv_fields(line.text);
     const bool last = k + 1 == lines.size();
     if (last && (!line.complete || fields.size() < width)) {
       t.notes.push_back(fmt::format("{}: line {}: partial last line ignored ({} of {} fields{})",

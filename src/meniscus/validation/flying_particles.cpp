@@ -13,28 +13,13 @@
 
 #include "meniscus/io/atomic_file.hpp"
 #include "meniscus/neighbours/cell_list.hpp"
+#include "meniscus/io/csv_fields.hpp"
 
 namespace meniscus {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) return fields;
-    start = comma + 1;
-  }
-}
 
 template <int Dim>
 FlyingParticles count(const FramePositions& frame, double radius) {
@@ -98,8 +83,8 @@ FramePositions parse_frame_positions(std::string_view text, const fs::path& file
         text.substr(start, (end == std::string_view::npos ? text.size() : end) - start);
     start = end == std::string_view::npos ? text.size() : end + 1;
     ++line_number;
-    if (trim(line).empty()) continue;
-    const auto fields = split_fields(line);
+    if (trim_field(line).empty()) continue;
+    const auto fields = split_csv_fields(line);
     if (names.empty()) {
       for (const auto f : fields) names.emplace_back(f);
       const char* axes[] = {"x", "y", "z"};
