@@ -12,7 +12,11 @@ target_compile_definitions(meniscus_tests PRIVATE
   MENISCUS_EXE="$<TARGET_FILE:meniscus>"
   MENISCUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(meniscus_tests meniscus)
-gtest_discover_tests(meniscus_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+# ctest runs tests side by side and each uses every core through OpenMP: threads that spin while
+# waiting at barriers would then steal the cores the others need (10x slower measured), so the
+# tests wait passively.
+gtest_discover_tests(meniscus_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "unit" ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
 # The paper's reduced targets that the code does not meet yet, and long validation runs: their
 # own binary, label "validation", left out of the default suite (scripts/test.sh).
@@ -20,4 +24,5 @@ file(GLOB MENISCUS_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 add_executable(meniscus_validation_tests ${MENISCUS_VALIDATION_SOURCES})
 target_compile_options(meniscus_validation_tests PRIVATE -Wall -Wextra)
 target_link_libraries(meniscus_validation_tests PRIVATE meniscus_lib GTest::gtest GTest::gtest_main)
-gtest_discover_tests(meniscus_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "validation")
+gtest_discover_tests(meniscus_validation_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "validation" ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
