@@ -1,9 +1,8 @@
 // Drops under surface tension in the default suite, reduced from the paper's benchmarks so they
-// run in about two minutes: the static Laplace pressure in 2D and 3D, and the mode-2 frequency of
-// a 2D drop at R = 32 dx started with a mode-2 velocity from the round drop. Targets this code
-// does not meet yet (the paper's 798-particle and reduced 3D frequencies) are "validation"-label
-// tests in tests/validation/, with
-// the numbers in docs/validation.md.
+// run in a few minutes: the static Laplace pressure in 2D and 3D, the mode-2 frequency of a
+// reduced 3D drop (within 5 %) and of a 2D drop at R = 32 dx started with a mode-2 velocity
+// from the round drop (within 3 %). The paper's 798-particle target, which this code does not
+// meet yet, is a "validation"-label test in tests/validation/; numbers in docs/validation.md.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,6 +25,14 @@ TEST(DropDynamics, StaticDropHoldsTheLaplacePressure2d) {
 TEST(DropDynamics, StaticDropHoldsTheLaplacePressure3d) {
   // R = 12 dx, about 7200 particles, 0.6 ms (two acoustic crossings of the drop).
   expect_laplace_pressure<3>(3.0e-3, 2.5e-4, 6.0e-4);
+}
+
+TEST(DropDynamics, ModeTwoFrequencyReducedDrop3d) {
+  // R = 3.42 mm at dx = 0.5 mm (about 1280 particles), aspect ratio 1.1, 1.3 periods.
+  // Measured +0.51 % (damping 95 1/s against the viscous 0.43 1/s).
+  const Case c = surface_drop_case(3, 3.42e-3, 5.0e-4, 1.1);
+  const auto m = measure_mode_two<3>(c, 0.0115);
+  EXPECT_NEAR(m.rel_error, 0.0, 0.05);
 }
 
 TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
