@@ -4,13 +4,17 @@
 //
 // Each evaluation of the right-hand side, in order:
 //   1. free-surface detection (section 2.1.1 / 2.2.1), with [surface] model = "zhang2010";
-//   2. density by summation, Shepard-normalised on surface particles (Eqs 1-2);
+//   2. density by summation, Shepard-normalised on surface particles (Eqs 1-2), or, with
+//      [discretization] density = "continuity", the integrated density as it stands;
 //   3. pressure from the equation of state (Eq 5);
-//   4. interface reconstruction: outward normal and curvature of surface particles;
-//   5. viscous stress tensor (Eq 6);
-//   6. surface-tension force per unit volume on surface particles (Eq 7), with each connected
+//   4. interface reconstruction: outward normal and curvature of surface particles (then the
+//      optional smoothing along the surface);
+//   5. surface-tension force per unit volume on surface particles (Eq 7), with each connected
 //      piece's net force removed ([surface] momentum_correction = "per_piece");
-//   7. momentum and XSPH position rate (Eqs 3-4).
+//   6. viscous stress tensor (Eq 6);
+//   7. momentum and XSPH position rate (Eqs 3-4), and d rho/dt for the continuity density.
+// After each step, with [discretization] shifting > 0, particles are shifted
+// (particle_shifting.hpp) and the lists rebuilt before the step's final evaluation.
 // Detection and reconstruction run at every evaluation, the predictor's included: the surface
 // flags decide the density of Eq 2 there, and the corrector is second order only if the force
 // it averages in is the force of the predicted geometry, not a copy of the old one.
