@@ -11,24 +11,17 @@
 
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/simulation.hpp"
-#include "test_support.hpp"
+#include "drop_dynamics_support.hpp"
 
 namespace meniscus {
 namespace {
 
-using testing::water_case;
-
+// The drop of the dynamics tests with the paper's density and no shifting: these tests look at
+// the force itself, at the first evaluation.
 Case drop_case(int dim, double radius, double sigma = 2.5) {
-  Case c = water_case(dim);
-  c.surface.model = "zhang2010";
-  c.fluid.surface_tension = sigma;
-  BodySpec b;
-  b.shape = dim == 2 ? "circle" : "sphere";
-  b.center.assign(dim, 0.0);
-  b.radius = radius;
-  b.velocity.assign(dim, 0.0);
-  b.angular_velocity.assign(dim == 2 ? 1 : 3, 0.0);
-  c.bodies = {b};
+  Case c = testing::surface_drop_case(dim, radius, 2.5e-4, 1.0, 0.0, sigma);
+  c.discretization.density = "summation";
+  c.discretization.shifting = 0.0;
   return c;
 }
 

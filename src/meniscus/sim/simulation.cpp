@@ -80,8 +80,9 @@ class StageClock {
 template <int Dim>
 void Simulation<Dim>::build_lists() {
   cells_.build(store_.position, store_.owned, list_radius());
-  // The pieces follow the lists: they change only when drops meet or break up.
-  if (correct_momentum_) pieces_.label(cells_, store_.owned);
+  // The pieces follow the lists; they are relabelled by the next evaluation that needs them,
+  // once, however many times the lists were built in between (reordering, shifting).
+  pieces_stale_ = true;
 }
 
 template <int Dim>
@@ -122,8 +123,10 @@ void Simulation<Dim>::evaluate() {
   // A domain decomposition exchanges density and pressure of ghosts here.
   if (surface_) {
     surface_->reconstruct(store_, cells_);
-    smooth_surface_geometry(store_, cells_, kernel_, smoothing_passes_, smooth_curvature_,
-                            smooth_normal_);
+    if (smoothing_passes_ > 0) {
+      smooth_surface_geometry(store_, cells_, kernel_, smoothing_passes_, smooth_curvature_,
+                              smooth_normal_);
+    }
   }
   if (surface_ && surface_tension_ > 0.0) {
     if (kernel_delta_) {
@@ -132,6 +135,10 @@ void Simulation<Dim>::evaluate() {
       surface_tension_force(store_, surface_tension_, spacing_);  // Eq 7
     }
     if (correct_momentum_) {
+      if (pieces_stale_) {
+        pieces_.label(cells_, store_.owned);
+        pieces_stale_ = false;
+      }
       removed_net_force_ = remove_net_surface_force(store_, pieces_, piece_force_, piece_volume_);
     }
     if (spread_force_) spread_surface_force(store_, cells_, kernel_, spread_scratch_);

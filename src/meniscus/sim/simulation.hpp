@@ -126,6 +126,7 @@ class Simulation {
   double spacing_ = 0.0;
   bool correct_momentum_ = false;
   ConnectedPieces pieces_;
+  bool pieces_stale_ = true;  // the lists changed since pieces_ was labelled
   std::vector<Vec<Dim>> piece_force_;
   std::vector<double> piece_volume_;
   double removed_net_force_ = 0.0;
