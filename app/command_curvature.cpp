@@ -1,5 +1,5 @@
 // meniscus curvature --dim {2|3} --surface-particles N [--layout shell|lattice]
-//                    [--reconstruction paper|high_order] [--detection-radius R] [--json]
+//                    [--reconstruction paper|high_order|least_squares] [--detection-radius R] [--json]
 // Detection and reconstruction on a disc / ball of radius 1, scored against the truth.
 #include <fmt/format.h>
 
@@ -32,9 +32,11 @@ void register_curvature(CLI::App& app, Commands& commands) {
   sub->add_option("--layout", o->layout, "shell (rings / spherical shells) or lattice (clipped Cartesian lattice)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, Layout>{{"shell", Layout::kShell}, {"lattice", Layout::kLattice}}))
       ->capture_default_str();
-  sub->add_option("--reconstruction", o->reconstruction, "paper or high_order")
+  sub->add_option("--reconstruction", o->reconstruction, "paper, high_order or least_squares")
       ->transform(CLI::CheckedTransformer(std::map<std::string, Reconstruction>{
-          {"paper", Reconstruction::kPaper}, {"high_order", Reconstruction::kHighOrder}}))
+          {"paper", Reconstruction::kPaper},
+          {"high_order", Reconstruction::kHighOrder},
+          {"least_squares", Reconstruction::kLeastSquares}}))
       ->capture_default_str();
   sub->add_option("--detection-radius", o->detection_radius, "Coverage radius r / h")
       ->check(CLI::Range(0.5, 1.5))
@@ -56,7 +58,7 @@ void register_curvature(CLI::App& app, Commands& commands) {
         "normal angle error: max {:.3f} deg\n"
         "fits: {} fallback, {} failed; detection {:.3g} s, reconstruction {:.3g} s\n",
         r.dimension, r.layout == Layout::kShell ? "shell" : "lattice",
-        r.reconstruction == Reconstruction::kPaper ? "paper" : "high_order", r.detection_radius, r.particles,
+        reconstruction_name(r.reconstruction), r.detection_radius, r.particles,
         r.spacing, r.surface_particles, r.scored, r.false_surface, r.missed_surface, r.max_rel_error,
         r.rms_rel_error, r.max_normal_error_deg, r.fallback_fits, r.failed_fits, r.detect_seconds,
         r.reconstruct_seconds).c_str());

@@ -349,6 +349,14 @@ TEST(CaseErrors, OutOfRange) {
                {"must be > 0"});
 }
 
+TEST(CaseErrors, DensityDiffusionNeedsTheContinuityDensity) {
+  expect_error(replace(minimal_case(), "[discretization]", "[discretization]\ndensity_diffusion = 0.1"),
+               "discretization.density_diffusion", {"needs discretization.density", "summation"});
+  expect_error(replace(minimal_case(), "[discretization]",
+                       "[discretization]\ndensity = \"continuity\"\ndensity_diffusion = 2"),
+               "discretization.density_diffusion", {"must be in [0, 1] (got 2)"});
+}
+
 TEST(CaseErrors, DimensionNotTwoOrThree) {
   expect_error(replace(minimal_case(), "dimension = 2", "dimension = 4"), "dimension",
                {"must be 2 or 3 (got 4)"});

@@ -1,7 +1,13 @@
-// Summation density (Eq 1) in the interior and its Shepard-normalised form (Eq 2) on the surface.
+// Summation density (Eq 1) in the interior and its Shepard-normalised form (Eq 2) on the surface;
+// the density diffusion of the continuity equation (delta-SPH).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <random>
+
 #include "meniscus/physics/density.hpp"
+#include "meniscus/physics/momentum.hpp"
 #include "test_support.hpp"
 
 namespace meniscus {
@@ -76,6 +82,97 @@ void expect_density_properties(double radius_in_dx) {
 
 TEST(Density, InteriorAndShepardSurface2D) { expect_density_properties<2>(12.0); }
 TEST(Density, InteriorAndShepardSurface3D) { expect_density_properties<3>(7.0); }
+
+}  // namespace
+}  // namespace meniscus
+
+namespace meniscus {
+namespace {
+
+// Portable uniform in [-1, 1) from the raw bits.
+double uniform(std::mt19937_64& rng) {
+  return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
+}
+
+// The delta-SPH term of the continuity equation (momentum.hpp), alone: particles at rest.
+struct DiffusionDrop {
+  static constexpr double kDx = 1e-3, kRho0 = 1000.0, kDelta = 0.1, kC = 20.0;
+  ParticleStore<2> store = testing::lattice_drop<2>(kDx, 20.0, kRho0);
+  CubicSpline<2> kernel{kDx};
+  CellList<2> cells;
+  SphParams params;
+
+  DiffusionDrop() {
+    params.rest_density = kRho0;
+    params.sound_speed = kC;
+    params.viscosity = 0.0;
+    params.xsph_epsilon = 0.0;
+    params.smoothing_length = kDx;
+    params.continuity = true;
+    params.density_diffusion = kDelta;
+    cells.build(store.position, store.owned, kernel.support_radius());
+  }
+  // Density rates for the densities in store.density.
+  const std::vector<double>& rates() {
+    for (std::size_t i = 0; i < store.size(); ++i) {
+      const double rho = store.density[i];
+      store.volume[i] = store.mass[i] / rho;
+      store.inv_density2[i] = 1.0 / (rho * rho);
+      store.pressure_term[i] = 0.0;
+    }
+    momentum_and_xsph(store, cells, kernel, params);
+    return store.density_rate;
+  }
+};
+
+// Largest error of the term against delta h c Laplacian(rho) for rho = rho0 + a exp(-r^2 / s^2)
+// (Laplacian a exp(-r^2/s^2) (4 r^2 / s^4 - 4 / s^2) in 2D), relative to its peak, within 12 dx
+// of the centre (far from the rim).
+double diffusion_error(double s_in_dx) {
+  DiffusionDrop d;
+  const double a = 1.0, s = s_in_dx * DiffusionDrop::kDx;
+  for (std::size_t i = 0; i < d.store.size(); ++i) {
+    d.store.density[i] = DiffusionDrop::kRho0 + a * std::exp(-d.store.position[i].squaredNorm() / (s * s));
+  }
+  const std::vector<double>& rate = d.rates();
+  const double scale = DiffusionDrop::kDelta * DiffusionDrop::kDx * DiffusionDrop::kC;
+  const double peak = scale * 4.0 * a / (s * s);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < d.store.size(); ++i) {
+    const double r2 = d.store.position[i].squaredNorm();
+    if (r2 > std::pow(12.0 * DiffusionDrop::kDx, 2)) continue;
+    const double exact =
+        scale * a * std::exp(-r2 / (s * s)) * (4.0 * r2 / std::pow(s, 4) - 4.0 / (s * s));
+    worst = std::max(worst, std::abs(rate[i] - exact) / peak);
+  }
+  return worst;
+}
+
+TEST(DensityDiffusion, MatchesDeltaHcLaplacianAndConverges) {
+  const double coarse = diffusion_error(3.0), fine = diffusion_error(6.0);
+  std::printf("  delta-SPH term against delta h c Laplacian(rho), max error / peak: bump of 3 dx "
+              "%.3g, of 6 dx %.3g (ratio %.2f)\n", coarse, fine, coarse / fine);
+  EXPECT_LT(coarse, 0.1);
+  EXPECT_GT(coarse / fine, 3.0);  // second order in h / s: 4 expected
+}
+
+TEST(DensityDiffusion, ConservesVolumeWeightedDensityAndLeavesUniformDensityAlone) {
+  DiffusionDrop d;
+  // Uniform density (a drop at its Laplace pressure): no rate anywhere, surface included.
+  std::fill(d.store.density.begin(), d.store.density.end(), DiffusionDrop::kRho0 * 1.002);
+  for (const double r : d.rates()) EXPECT_EQ(r, 0.0);
+  // Any density field: pairs exchange equal and opposite sum V_i rate_i.
+  std::mt19937_64 rng(5);
+  for (double& rho : d.store.density) rho = DiffusionDrop::kRho0 * (1.0 + 0.01 * uniform(rng));
+  const std::vector<double>& rate = d.rates();
+  double sum = 0.0, magnitude = 0.0;
+  for (std::size_t i = 0; i < d.store.size(); ++i) {
+    sum += d.store.volume[i] * rate[i];
+    magnitude += std::abs(d.store.volume[i] * rate[i]);
+  }
+  std::printf("  sum V_i rate_i / sum |V_i rate_i| = %.3g\n", sum / magnitude);
+  EXPECT_LT(std::abs(sum), 1e-13 * magnitude);
+}
 
 }  // namespace
 }  // namespace meniscus

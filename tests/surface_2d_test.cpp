@@ -394,6 +394,8 @@ double slope(const CircleScore& a, const CircleScore& b) {
 }
 
 const std::vector<std::size_t> kCounts = {62, 125, 251};
+// kLeastSquares on the 125-particle ring: a bound just above the measured max error (printed).
+constexpr double kLeastSquaresShellError125 = 3e-3;
 
 TEST(Surface2DCurvature, ShellPaperMatchesFigure6) {
   // The paper's max relative errors, to their printed precision (6.3e-4 stands for
@@ -450,6 +452,29 @@ TEST(Surface2DCurvature, LatticeDiscStaircase) {
   }
 }
 
+// Upper bound of (rms curvature error, least squares) / (rms error, paper) on the jittered
+// shell; measured 0.31-0.32 at 1, 5 and 10 % jitter (printed by the test).
+constexpr double kLeastSquaresNoiseRatio = 0.4;
+
+TEST(Surface2DCurvature, LeastSquaresOnTheShellConverges) {
+  // Unjittered rings: the least-squares quadratic over the particle and its four nearest ring
+  // neighbours is second order, like the paper's 3-point fit, with a larger constant (the
+  // parabola's offset absorbs part of the ring's curvature over the wider stencil).
+  std::vector<CircleScore> s;
+  std::printf("  shell, kLeastSquares: max / rms |kappa - 1|, max normal angle (deg)\n");
+  for (const std::size_t count : kCounts) {
+    s.push_back(score_circle(Layout::kShell, count, Reconstruction::kLeastSquares));
+    std::printf("  N %3zu: %.4g %.4g %.3g\n", s.back().scored, s.back().max_error,
+                s.back().rms_error, s.back().max_angle);
+    EXPECT_EQ(s.back().fallback + s.back().failed, 0);
+  }
+  const double order = slope(s.front(), s.back());
+  std::printf("  convergence order (62 -> 251): %.3f\n", order);
+  EXPECT_GE(order, 1.9);
+  EXPECT_LT(s[1].max_error, kLeastSquaresShellError125);
+  EXPECT_LT(s[1].max_angle, 1.0);
+}
+
 TEST(Surface2DCurvature, JitteredShell) {
   // The shell with every particle displaced by a uniform [-j, j]^2 d: how the fits amplify the
   // disorder a run produces. Both fits interpolate: the 3-point second difference
@@ -458,7 +483,9 @@ TEST(Surface2DCurvature, JitteredShell) {
   // second neighbours along the ring sit near 2h and the jitter puts many of them outside.
   std::printf("  jittered shell N 125: max / rms |kappa - 1|, max normal angle (deg), fallbacks\n");
   for (const double jitter : {0.01, 0.05, 0.10}) {
-    for (const Reconstruction rec : {Reconstruction::kPaper, Reconstruction::kHighOrder}) {
+    double rms_paper = 0.0;
+    for (const Reconstruction rec :
+         {Reconstruction::kPaper, Reconstruction::kHighOrder, Reconstruction::kLeastSquares}) {
       auto s = sample_ball<2>(Layout::kShell, 125);
       std::mt19937_64 rng(11);
       for (V& x : s.store.position) {
@@ -482,9 +509,17 @@ TEST(Surface2DCurvature, JitteredShell) {
       std::printf(
           "  jitter %2.0f%% %-10s: %.3g %.3g | %.3g deg | %d of %d scored, %d fallback, %d "
           "failed\n",
-          100 * jitter, rec == Reconstruction::kPaper ? "kPaper" : "kHighOrder", emax,
-          std::sqrt(e2 / scored), amax, scored, 125, fallback, failed);
+          100 * jitter, reconstruction_name(rec), emax, std::sqrt(e2 / scored), amax, scored,
+          125, fallback, failed);
       EXPECT_EQ(failed, 0);
+      const double rms = std::sqrt(e2 / scored);
+      if (rec == Reconstruction::kPaper) rms_paper = rms;
+      // The least-squares quadratic averages five points where the interpolation differences
+      // three: the same disorder gives a far smaller curvature noise.
+      if (rec == Reconstruction::kLeastSquares) {
+        EXPECT_LT(rms, kLeastSquaresNoiseRatio * rms_paper) << "jitter " << jitter;
+        EXPECT_EQ(fallback, 0);
+      }
     }
   }
 }
@@ -614,15 +649,19 @@ TEST(Surface2DFit, StraightSurfaceHasZeroCurvature) {
   const int nx = 16, ny = 8;
   for (const double turn : {0.0, 0.5}) {
     const Eigen::Rotation2D<double> rot(turn);
-    for (const Reconstruction rec : {Reconstruction::kPaper, Reconstruction::kHighOrder}) {
+    for (const Reconstruction rec :
+         {Reconstruction::kPaper, Reconstruction::kHighOrder, Reconstruction::kLeastSquares}) {
       auto points = square_block(nx, ny, 0.5);
       for (V& x : points) x = rot * x;
       auto store = make_store(points, 0.5);
       SurfaceRun run(store, kDefaultRadius, 0.5, rec, true);
-      for (int i = 2; i < nx - 2; ++i) {
-        const int k = (ny - 1) * nx + i;  // top edge, away from the corners
+      // Away from the corners by the stencil's reach (kLeastSquares reaches 3h: from i = 2 it
+      // would take in the side edge's second row).
+      const int margin = rec == Reconstruction::kLeastSquares ? 3 : 2;
+      for (int i = margin; i < nx - margin; ++i) {
+        const int k = (ny - 1) * nx + i;
         EXPECT_EQ(run.surface.fit_status()[k],
-                  rec == Reconstruction::kPaper ? FitStatus::kOk : FitStatus::kFallback);
+                  rec == Reconstruction::kHighOrder ? FitStatus::kFallback : FitStatus::kOk);
         EXPECT_LT(std::abs(store.curvature[k]), 1e-12);
         EXPECT_LT((store.normal[k] - rot * V(0, 1)).norm(), 1e-12);
       }
@@ -633,6 +672,33 @@ TEST(Surface2DFit, StraightSurfaceHasZeroCurvature) {
         }
       }
     }
+  }
+}
+
+TEST(Surface2DFit, TwoRowSheetIgnoresTheFarFace) {
+  // A straight sheet two particles thick: every particle is on the surface, and the far row
+  // sits inside each particle's stencil, dx below it. kLeastSquares leaves the far face out
+  // (its detection directions point the other way) and sees the straight line; the paper's
+  // stencil may take a far-row particle as a side point (printed).
+  const int nx = 20;
+  const double dx = 0.5;
+  auto store = make_store(square_block(nx, 2, dx), dx);
+  for (const Reconstruction rec : {Reconstruction::kPaper, Reconstruction::kLeastSquares}) {
+    auto run_store = store;
+    SurfaceRun run(run_store, kDefaultRadius, dx, rec, true);
+    double largest = 0.0;
+    for (int row = 0; row < 2; ++row) {
+      for (int i = 3; i < nx - 3; ++i) {
+        const int k = row * nx + i;
+        ASSERT_TRUE(run_store.surface[k]);
+        largest = std::max(largest, std::abs(run_store.curvature[k]) * dx);
+        if (rec == Reconstruction::kLeastSquares) {
+          EXPECT_LT(std::abs(run_store.curvature[k]) * dx, 1e-12) << k;
+          EXPECT_LT((run_store.normal[k] - V(0, row == 0 ? -1.0 : 1.0)).norm(), 1e-12) << k;
+        }
+      }
+    }
+    std::printf("  two-row sheet, %s: max |kappa| dx %.3g\n", reconstruction_name(rec), largest);
   }
 }
 
@@ -659,7 +725,8 @@ TEST(Surface2DParallel, SameResultOnOneAndTwoThreads) {
     const double u = uniform(rng);
     x += 0.2 * V(u, uniform(rng));
   }
-  for (const Reconstruction rec : {Reconstruction::kPaper, Reconstruction::kHighOrder}) {
+  for (const Reconstruction rec :
+       {Reconstruction::kPaper, Reconstruction::kHighOrder, Reconstruction::kLeastSquares}) {
     std::vector<ParticleStore<2>> results;
     for (const int threads : {1, 2}) {
       const ThreadCount count(threads);

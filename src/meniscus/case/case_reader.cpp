@@ -337,6 +337,12 @@ Case Reader::build(const toml::table& root) const {
       }
     }
   }
+  // The diffusion term is added to the continuity equation; a summation density has none.
+  if (c.discretization.density_diffusion > 0.0 && c.discretization.density != "continuity") {
+    fail("discretization.density_diffusion",
+         fmt::format("needs discretization.density = \"continuity\" (got \"{}\")",
+                     c.discretization.density));
+  }
   return c;
 }
 

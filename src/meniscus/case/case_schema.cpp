@@ -147,6 +147,21 @@ std::vector<KeySpec> build_schema() {
                  const KeyValue& v) { c.discretization.density = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.discretization.density; }});
 
+  add({.path = "discretization.density_diffusion",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.0,
+       .lower = at_least(0),
+       .upper = at_most(1),
+       .description = "delta of the density diffusion added to the continuity equation, "
+                      "delta h c Laplacian(rho) (Molteni-Colagrossi delta-SPH; momentum.hpp); "
+                      "0 is off, 0.1 the usual value; needs density = continuity",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.density_diffusion = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return c.discretization.density_diffusion;
+       }});
+
   add({.path = "discretization.shifting",
        .type = T::kFloat,
        .presence = P::kDefault,
@@ -195,9 +210,10 @@ std::vector<KeySpec> build_schema() {
        .type = T::kString,
        .presence = P::kDefault,
        .default_value = std::string("paper"),
-       .choices = {"paper", "high_order"},
-       .description = "interface fit: paper (3-point Lagrange in 2D, quadratic MLS in 3D) or "
-                      "high_order (see docs/validation.md)",
+       .choices = {"paper", "high_order", "least_squares"},
+       .description = "interface fit: paper (3-point Lagrange in 2D, quadratic MLS in 3D), "
+                      "high_order, or least_squares (2D: weighted quadratic over all surface "
+                      "neighbours of the same face; 3D: the paper's MLS; see docs/validation.md)",
        .set = [](Case& c, std::size_t,
                  const KeyValue& v) { c.surface.reconstruction = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.reconstruction; }});

@@ -39,6 +39,12 @@ class CellList {
     return {row_begin_[i], row_count_[i]};
   }
   std::size_t total_pairs() const { return total_pairs_; }
+  // Length of the longest row (to size per-row scratch once).
+  std::size_t longest_row() const {
+    std::size_t longest = 0;
+    for (const auto count : row_count_) longest = longest < count ? count : longest;
+    return longest;
+  }
 
   // Particle indices sorted by cell (scan order); a permutation for memory-locality reordering.
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }

@@ -5,8 +5,12 @@
 // and Eq (4): the XSPH position rate, dx_i/dt = v_i - eps sum_j (m_j / rho_j) v_ij W_ij.
 // Both are summed in one pass over the neighbours: they read the same pairs. With
 // params.continuity the same pass also sums the continuity equation,
-//   d rho_i / dt = sum_j m_j v_ij . grad_i W_ij,
-// into store.density_rate (the alternative to the summation density of Eqs 1-2).
+//   d rho_i / dt = sum_j m_j v_ij . grad_i W_ij  +  delta h c Laplacian(rho)_i,
+// into store.density_rate (the alternative to the summation density of Eqs 1-2). The second
+// term is Molteni & Colagrossi's (2009) density diffusion, params.density_diffusion = delta
+// (0: off), with Brookshaw's Laplacian 2 sum_j V_j (rho_i - rho_j) (x_ij . grad W_ij) / r^2: it
+// damps the pressure noise the continuity density accumulates, and sum_i V_i (its rate) is
+// zero pair by pair.
 #include "meniscus/core/particles.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"
 #include "meniscus/neighbours/cell_list.hpp"

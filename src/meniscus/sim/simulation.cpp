@@ -16,6 +16,16 @@
 
 namespace meniscus {
 
+namespace {
+
+Reconstruction reconstruction_of(const std::string& name) {
+  Reconstruction r = Reconstruction::kPaper;
+  reconstruction_from_name(name, r);  // the case schema has checked the name
+  return r;
+}
+
+}  // namespace
+
 template <int Dim>
 Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
     : params_{c.fluid.density, c.fluid.sound_speed, c.fluid.viscosity,
@@ -26,14 +36,14 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
       reorder_every_(c.discretization.reorder_every),
       dt_(limits_.dt()) {
   params_.continuity = c.discretization.density == "continuity";
+  params_.density_diffusion = params_.continuity ? c.discretization.density_diffusion : 0.0;
   shifting_ = c.discretization.shifting;
   density_next_.resize(store_.size());
   order_.reserve(store_.size());
   shepard_.scheme = c.surface.shepard == "lagged" ? ShepardScheme::kLagged : ShepardScheme::kConverged;
   if (c.surface.model == "zhang2010") {
     surface_.emplace(SurfaceParams{c.surface.detection_radius,
-                                   c.surface.reconstruction == "high_order" ? Reconstruction::kHighOrder
-                                                                            : Reconstruction::kPaper,
+                                   reconstruction_of(c.surface.reconstruction),
                                    c.smoothing_length()});
     surface_tension_ = c.fluid.surface_tension;
     spacing_ = c.discretization.spacing;

@@ -72,7 +72,7 @@ std::string curvature_report_json(const CurvatureReport& r) {
   j["missed_surface"] = r.missed_surface;
   j["dimension"] = r.dimension;
   j["layout"] = r.layout == Layout::kShell ? "shell" : "lattice";
-  j["reconstruction"] = r.reconstruction == Reconstruction::kPaper ? "paper" : "high_order";
+  j["reconstruction"] = reconstruction_name(r.reconstruction);
   j["detection_radius"] = r.detection_radius;
   j["particles"] = r.particles;
   j["spacing"] = r.spacing;

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "meniscus/core/particles.hpp"
@@ -29,7 +30,16 @@ namespace meniscus {
 enum class Reconstruction {
   kPaper,      // 2D: 3-point Lagrange; 3D: quadratic MLS (the paper's method)
   kHighOrder,  // 2D: 5-point (quartic) Lagrange stencil; 3D: quartic MLS, reach 4h, frame refitted
+  // 2D: weighted least-squares quadratic (with its own offset, so it need not pass through the
+  // particle) over every surface neighbour within 2h on the particle's face of the surface;
+  // robust to disorder where the 3-point interpolation amplifies it. 3D: the paper's MLS.
+  kLeastSquares,
 };
+
+// The case-file and command-line names of the reconstructions: paper, high_order,
+// least_squares. reconstruction_from_name returns false for any other name.
+const char* reconstruction_name(Reconstruction r);
+bool reconstruction_from_name(std::string_view name, Reconstruction& out);
 
 struct SurfaceParams {
   double detection_radius = 1.0;  // r / h of the coverage circle or sphere

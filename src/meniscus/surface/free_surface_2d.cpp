@@ -3,12 +3,14 @@
 // row and writes only its own fields, so the result does not depend on the thread count.
 #include <omp.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "meniscus/surface/arc_coverage.hpp"
+#include "meniscus/surface/far_surface_neighbours.hpp"
 #include "meniscus/surface/free_surface.hpp"
 #include "meniscus/surface/interface_fit_2d.hpp"
 
@@ -22,9 +24,12 @@ struct SurfaceWorkspace<2> {
   struct Thread {
     std::vector<Arc> arcs;
     std::vector<StencilPoint> stencil;
+    std::vector<std::uint32_t> merged;  // a row plus far surface neighbours
   };
   std::vector<Thread> threads;
   std::vector<FitStatus> status;
+  std::vector<Vec<2>> face;  // detection directions, read by the neighbours' fits
+  FarSurfaceNeighbours<2> far;  // kLeastSquares' stencil reaches beyond the lists' 2h
 
   // One buffer set per OpenMP thread, created on the first call (and again only if the thread
   // count grows), so the time loop allocates nothing.
@@ -110,9 +115,30 @@ void FreeSurface<2>::reconstruct(ParticleStore<2>& store, const CellList<2>& cel
   work_->status.resize(store.owned);
   const auto owned = static_cast<std::ptrdiff_t>(store.owned);
   const Reconstruction method = params_.reconstruction;
+  // The fits overwrite store.normal; the face test of kLeastSquares needs the detection
+  // directions of the neighbours, so they are copied first.
+  std::span<const Vec<2>> face;
+  bool extend = false;
+  if (method == Reconstruction::kLeastSquares) {
+    work_->face.resize(store.size());
+    std::copy(store.normal.begin(), store.normal.end(), work_->face.begin());
+    face = work_->face;
+    const double reach = kLeastSquaresReach * h;
+    extend = cells.radius() < reach * (1.0 - 1e-12);
+    if (extend) {
+      work_->far.build(store, reach);
+      const std::size_t longest = work_->far.longest_row() + cells.longest_row();
+      for (auto& t : work_->threads) {
+        t.merged.reserve(longest);
+        t.stencil.reserve(longest);
+      }
+    }
+  }
+  const std::span<const Vec<2>> positions(store.position);
 #pragma omp parallel
   {
-    auto& stencil = work_->threads[static_cast<std::size_t>(omp_get_thread_num())].stencil;
+    auto& thread = work_->threads[static_cast<std::size_t>(omp_get_thread_num())];
+    auto& stencil = thread.stencil;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t k = 0; k < owned; ++k) {
       const auto i = static_cast<std::size_t>(k);
@@ -123,8 +149,9 @@ void FreeSurface<2>::reconstruct(ParticleStore<2>& store, const CellList<2>& cel
         continue;
       }
       // store.normal holds the detection direction here (or the previous fit's normal).
-      const InterfaceFit fit =
-          fit_interface_2d(store, i, cells.neighbours(i), h, method, store.normal[i], stencil);
+      std::span<const std::uint32_t> row = cells.neighbours(i);
+      if (extend) row = work_->far.extend(i, row, positions, cells.radius(), thread.merged);
+      const InterfaceFit fit = fit_interface_2d(store, i, row, h, method, store.normal[i], stencil, face);
       store.normal[i] = fit.normal;
       store.curvature[i] = fit.curvature;
       work_->status[i] = fit.status;

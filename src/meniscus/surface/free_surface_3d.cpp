@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "meniscus/surface/far_surface_neighbours.hpp"
 #include "meniscus/surface/free_surface.hpp"
 #include "meniscus/surface/interface_fit_3d.hpp"
 #include "meniscus/surface/sphere_coverage.hpp"
@@ -33,21 +34,11 @@ struct SurfaceWorkspace<3> {
   std::vector<InterfaceFitScratch> fit;         // per thread
   std::vector<Vec<3>> detection_normal;         // coverage directions, read while normals change
   std::vector<FitStatus> status;
-  // Surface-only neighbour list, for fits that reach beyond the lists they are given.
-  CellList<3> surface_cells;
-  std::vector<Vec<3>> surface_position;        // owned surface particles first, then ghosts
-  std::vector<std::uint32_t> surface_index;    // their indices in the store
-  std::vector<std::uint32_t> surface_slot;     // store index -> slot in surface_position
+  FarSurfaceNeighbours<3> far;  // for fits that reach beyond the lists they are given
   std::vector<std::vector<std::uint32_t>> merged;  // per thread: a row plus far surface neighbours
 };
 
 namespace {
-
-std::size_t longest_row(const CellList<3>& cells, std::size_t owned) {
-  std::size_t longest = 0;
-  for (std::size_t i = 0; i < owned; ++i) longest = std::max(longest, cells.neighbours(i).size());
-  return longest;
-}
 
 void require_radius(const CellList<3>& cells, double needed, const char* what) {
   // The lists hold neighbours closer than cells.radius(); `needed` must not exceed it.
@@ -85,7 +76,7 @@ void FreeSurface<3>::detect(ParticleStore<3>& store, const CellList<3>& cells) {
   const std::size_t owned = store.owned;
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   if (work_->coverage.size() < threads) work_->coverage.resize(threads);
-  const std::size_t longest = longest_row(cells, owned);
+  const std::size_t longest = cells.longest_row();
   for (auto& s : work_->coverage) s.reserve(longest);
   const std::span<const Vec<3>> positions(store.position);
   // Each particle's result depends on its own neighbour row only: any schedule gives the same.
@@ -110,31 +101,13 @@ void FreeSurface<3>::reconstruct(ParticleStore<3>& store, const CellList<3>& cel
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   if (work_->fit.size() < threads) work_->fit.resize(threads);
   if (work_->merged.size() < threads) work_->merged.resize(threads);
-  std::size_t longest = longest_row(cells, owned);
+  std::size_t longest = cells.longest_row();
   if (extend) {
     // The wider-stencil fallback reaches up to twice the nominal support.
     fp.wide_support = 2.0 * fp.support;
-    SurfaceWorkspace<3>& w = *work_;
-    w.surface_position.clear();
-    w.surface_index.clear();
-    w.surface_slot.assign(store.size(), 0);
-    std::size_t owned_surface = 0;
-    for (const bool ghosts : {false, true}) {
-      for (std::size_t i = ghosts ? owned : 0; i < (ghosts ? store.size() : owned); ++i) {
-        if (!store.surface[i]) continue;
-        w.surface_slot[i] = static_cast<std::uint32_t>(w.surface_position.size());
-        w.surface_position.push_back(store.position[i]);
-        w.surface_index.push_back(static_cast<std::uint32_t>(i));
-      }
-      if (!ghosts) owned_surface = w.surface_position.size();
-    }
-    w.surface_cells.build(w.surface_position, owned_surface, fp.wide_support);
-    std::size_t longest_far = 0;
-    for (std::size_t k = 0; k < owned_surface; ++k) {
-      longest_far = std::max(longest_far, w.surface_cells.neighbours(k).size());
-    }
-    longest += longest_far;
-    for (auto& m : w.merged) m.reserve(longest);
+    work_->far.build(store, fp.wide_support);
+    longest += work_->far.longest_row();
+    for (auto& m : work_->merged) m.reserve(longest);
   } else {
     fp.wide_support = std::min(cells.radius(), 2.0 * fp.support);
   }
@@ -145,7 +118,6 @@ void FreeSurface<3>::reconstruct(ParticleStore<3>& store, const CellList<3>& cel
   const std::span<const Vec<3>> positions(store.position);
   const std::span<const std::uint8_t> surface(store.surface);
   const std::span<const Vec<3>> detected(work_->detection_normal);
-  const double list_radius2 = cells.radius() * cells.radius();
 #pragma omp parallel for schedule(dynamic, 16)
   for (std::size_t i = 0; i < owned; ++i) {
     if (!store.surface[i]) {
@@ -159,13 +131,7 @@ void FreeSurface<3>::reconstruct(ParticleStore<3>& store, const CellList<3>& cel
     std::span<const std::uint32_t> row = cells.neighbours(i);
     if (extend) {
       // The row, then the surface neighbours it does not reach (in the surface list's order).
-      std::vector<std::uint32_t>& merged = work_->merged[thread];
-      merged.assign(row.begin(), row.end());
-      for (const std::uint32_t k : work_->surface_cells.neighbours(work_->surface_slot[i])) {
-        const std::uint32_t j = work_->surface_index[k];
-        if ((positions[j] - positions[i]).squaredNorm() >= list_radius2) merged.push_back(j);
-      }
-      row = merged;
+      row = work_->far.extend(i, row, positions, cells.radius(), work_->merged[thread]);
     }
     const InterfaceFit f = fit_interface_3d(i, positions, surface, detected, row, fp, s);
     store.normal[i] = f.normal;

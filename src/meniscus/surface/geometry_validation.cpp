@@ -28,10 +28,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMiB = 1024.0 * 1024.0;
 
 const char* layout_name(Layout l) { return l == Layout::kShell ? "shell" : "lattice"; }
-const char* reconstruction_name(Reconstruction r) {
-  return r == Reconstruction::kPaper ? "paper" : "high_order";
-}
-
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }

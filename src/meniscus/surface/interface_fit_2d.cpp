@@ -1,5 +1,6 @@
 #include "meniscus/surface/interface_fit_2d.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
@@ -98,12 +99,70 @@ bool least_squares_parabola(std::span<const StencilPoint> points, double gap, De
   return true;
 }
 
+// Weighted least-squares quadratic y = c0 + c1 x + c2 x^2 through the particle (weight 1) and
+// `points`, with the offset c0 free: the particle's own position error is averaged with its
+// neighbours' instead of pinning the curve. False when the points do not span three abscissae
+// well enough for a conditioned fit.
+bool least_squares_quadratic(std::span<const StencilPoint> points, double h, Derivatives& d) {
+  if (points.size() < 2) return false;
+  // Abscissae scaled by h so the normal matrix is O(1).
+  double s0 = 1.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, t0 = 0.0, t1 = 0.0, t2 = 0.0;
+  int left = 0, right = 0;
+  for (const StencilPoint& p : points) {
+    const double x = p.x / h, y = p.y / h, w = p.weight;
+    const double x2 = x * x;
+    s0 += w;
+    s1 += w * x;
+    s2 += w * x2;
+    s3 += w * x2 * x;
+    s4 += w * x2 * x2;
+    t0 += w * y;
+    t1 += w * x * y;
+    t2 += w * x2 * y;
+    (p.x < 0.0 ? left : right) += 1;
+  }
+  if (left == 0 || right == 0) return false;  // extrapolation: leave it to the other fits
+  Eigen::Matrix3d m;
+  m << s0, s1, s2, s1, s2, s3, s2, s3, s4;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(m);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+  const Eigen::Vector3d diag = ldlt.vectorD();
+  if (!(diag.minCoeff() > 1e-8 * diag.maxCoeff())) return false;
+  const Eigen::Vector3d c = ldlt.solve(Eigen::Vector3d(t0, t1, t2));
+  d.d1 = c[1];
+  d.d2 = 2.0 * c[2] / h;
+  return true;
+}
+
+// Least-squares weight of the Lagrange fallback, (1 - (d / 2h)^2)^2.
+double support_weight(double d2, double support2) {
+  const double q = 1.0 - d2 / support2;
+  return q * q;
+}
+
+// The cubic spline's shape (kernels/cubic_spline.hpp without its normalisation) at q = 2 d / R,
+// zero from d = R: the weight of the least-squares fit, as the 3D MLS weighs its points.
+double cubic_shape(double q) {
+  if (q >= 2.0) return 0.0;
+  if (q < 1.0) return 1.0 - 1.5 * q * q + 0.75 * q * q * q;
+  const double t = 2.0 - q;
+  return 0.25 * t * t * t;
+}
+
+// Eq 18, signed; Eqs 19-20: the outward normal (-P', 1) rotated back.
+InterfaceFit finish(InterfaceFit fit, const Derivatives& d, const Vec<2>& ex, const Vec<2>& ey) {
+  const double g = 1.0 + d.d1 * d.d1;
+  fit.curvature = -d.d2 / (g * std::sqrt(g));
+  fit.normal = ((-d.d1) * ex + ey) / std::sqrt(g);
+  return fit;
+}
+
 }  // namespace
 
 InterfaceFit fit_interface_2d(const ParticleStore<2>& store, std::size_t i,
                               std::span<const std::uint32_t> neighbours, double h,
                               Reconstruction method, const Vec<2>& detection_direction,
-                              std::vector<StencilPoint>& buffer) {
+                              std::vector<StencilPoint>& buffer, std::span<const Vec<2>> face) {
   InterfaceFit fit;
   fit.normal = detection_direction;
   const Vec<2> xi = store.position[i];
@@ -134,20 +193,25 @@ InterfaceFit fit_interface_2d(const ParticleStore<2>& store, std::size_t i,
   }
   const Vec<2> ex(ey.y(), -ey.x());
 
-  // Usable surface neighbours within the support, in the local frame.
+  // Usable surface neighbours within the stencil's reach, in the local frame.
+  const bool least_squares = method == Reconstruction::kLeastSquares;
+  const double reach = least_squares ? kLeastSquaresReach * h : 2.0 * h;
   const double gap = kMinAbscissaGap * h;
   buffer.clear();
   for (const std::uint32_t j : neighbours) {
     if (!store.surface[j]) continue;
+    // The other face of a thin sheet or filament is not this face's curve.
+    if (!face.empty() && face[j].dot(ey) < 0.0) continue;
     const Vec<2> d = store.position[j] - xi;
     const double d2 = d.squaredNorm();
-    if (d2 >= support2) continue;
+    if (d2 >= reach * reach) continue;
     StencilPoint p;
     p.x = d.dot(ex);
     p.y = d.dot(ey);
     if (std::abs(p.x) < gap) continue;  // at the particle's own abscissa
-    const double q = 1.0 - d2 / support2;
-    p.weight = q * q;
+    p.distance2 = d2;
+    p.weight = least_squares ? cubic_shape(2.0 * std::sqrt(d2) / reach) / cubic_shape(0.0)
+                             : support_weight(d2, support2);
     p.index = j;
     buffer.push_back(p);
   }
@@ -156,13 +220,23 @@ InterfaceFit fit_interface_2d(const ParticleStore<2>& store, std::size_t i,
     return ax < bx || (ax == bx && a.index < b.index);
   });
 
+  Derivatives d;
+  if (least_squares) {
+    if (least_squares_quadratic(buffer, h, d)) {
+      fit.status = FitStatus::kOk;
+      return finish(fit, d, ex, ey);
+    }
+    // The Lagrange fits below, on the kernel support as for the other methods.
+    std::erase_if(buffer, [&](const StencilPoint& p) { return p.distance2 >= support2; });
+    for (StencilPoint& p : buffer) p.weight = support_weight(p.distance2, support2);
+  }
+
   const int per_side = method == Reconstruction::kHighOrder ? 2 : 1;
   const StencilPoint* left[2];
   const StencilPoint* right[2];
   const int nl = pick_side(buffer, -1.0, per_side, gap, left);
   const int nr = pick_side(buffer, +1.0, per_side, gap, right);
 
-  Derivatives d;
   if (nl >= 1 && nr >= 1) {
     // Interpolation: 3 points (kPaper), 5 points (kHighOrder), 4 points when one side of the
     // high-order stencil is short.
@@ -171,18 +245,15 @@ InterfaceFit fit_interface_2d(const ParticleStore<2>& store, std::size_t i,
     for (int k = 0; k < nl; ++k) points[n++] = left[k];
     for (int k = 0; k < nr; ++k) points[n++] = right[k];
     d = interpolate(points, n);
-    fit.status = nl == per_side && nr == per_side ? FitStatus::kOk : FitStatus::kFallback;
+    const bool full = nl == per_side && nr == per_side && method != Reconstruction::kLeastSquares;
+    fit.status = full ? FitStatus::kOk : FitStatus::kFallback;
   } else if (least_squares_parabola(buffer, gap, d)) {
     fit.status = FitStatus::kFallback;  // all surface neighbours on one side (a tip, a pair)
   } else {
     return fit;  // kFailed: fewer than two usable surface neighbours
   }
 
-  // Eq 18, signed; Eqs 19-20: the outward normal (-P', 1) rotated back.
-  const double g = 1.0 + d.d1 * d.d1;
-  fit.curvature = -d.d2 / (g * std::sqrt(g));
-  fit.normal = ((-d.d1) * ex + ey) / std::sqrt(g);
-  return fit;
+  return finish(fit, d, ex, ey);
 }
 
 }  // namespace meniscus

@@ -9,7 +9,8 @@
 //
 // Fit (Eqs 16-17): Lagrange interpolation through the particle and its surface neighbours within
 // 2h chosen by abscissa; kPaper: the nearest on each side (3 points, quadratic, as the paper);
-// kHighOrder: the two nearest on each side (5 points, quartic). Curvature Eq 18 and normal
+// kHighOrder: the two nearest on each side (5 points, quartic); kLeastSquares: a weighted
+// least-squares quadratic over all of them (the Lagrange fits where it is ill-posed). Curvature Eq 18 and normal
 // Eqs 19-20 read as NOTES.md says: kappa = -P'' / (1 + P'^2)^(3/2), signed, positive where the
 // surface is convex seen from outside (P'' < 0 with y' outward); n = (-P', 1) / |.| rotated back,
 // the OUTWARD normal. The paper's force sigma kappa n_paper / dx becomes -sigma kappa n / dx.
@@ -30,11 +31,16 @@ inline constexpr double kMinAbscissaGap = 0.05;
 // detection direction is used instead.
 inline constexpr double kDegenerateOffset = 1.0e-6;
 
+// Reach (times h) of the kLeastSquares stencil, as the 3D MLS: two ring neighbours on each side
+// of a particle on a surface spaced h, where 2h holds only one.
+inline constexpr double kLeastSquaresReach = 3.0;
+
 // A surface neighbour in the local frame.
 struct StencilPoint {
   double x = 0.0;
   double y = 0.0;
-  double weight = 0.0;      // least-squares weight (1 - (d / 2h)^2)^2
+  double weight = 0.0;      // least-squares weight
+  double distance2 = 0.0;   // squared distance to the particle
   std::uint32_t index = 0;  // tie-break, so the choice does not depend on the list order
 };
 
@@ -44,13 +50,18 @@ struct InterfaceFit {
   Vec<2> normal = Vec<2>::Zero();  // outward unit normal (the detection direction if kFailed)
 };
 
-// Fits the interface at surface particle i. `neighbours` may reach beyond 2h (only those within
-// count). `detection_direction` (unit or zero) is the frame axis where O' coincides with the
-// particle and the normal where no fit exists. `buffer` is reused (capacity kept).
+// Fits the interface at surface particle i. `neighbours` may reach beyond 2h: O' takes those
+// within 2h, the stencil the surface neighbours within 2h (kLeastSquares: kLeastSquaresReach h).
+// `detection_direction` (unit or zero) is the frame axis where O' coincides with the particle
+// and the normal where no fit exists. `buffer` is reused (capacity kept). `face`, when not
+// empty, holds every particle's detection direction: surface neighbours whose direction points
+// against the frame axis (the far side of a sheet one or two particles thick) are left out of
+// the stencil.
 InterfaceFit fit_interface_2d(const ParticleStore<2>& store, std::size_t i,
                               std::span<const std::uint32_t> neighbours, double h,
                               Reconstruction method, const Vec<2>& detection_direction,
-                              std::vector<StencilPoint>& buffer);
+                              std::vector<StencilPoint>& buffer,
+                              std::span<const Vec<2>> face = {});
 
 // Finite-difference weights at x = 0 for the values at abscissae z[0..n) (Fornberg 1988):
 // c[k][m] multiplies f(z[k]) in the m-th derivative, m = 0, 1, 2. Equal to differentiating the

@@ -241,7 +241,7 @@ FitParams fit_params(Reconstruction reconstruction, double h) {
   FitParams p;
   p.h = h;
   p.min_rcond = 1e-6;
-  if (reconstruction == Reconstruction::kPaper) {
+  if (reconstruction != Reconstruction::kHighOrder) {  // kLeastSquares is the paper's MLS in 3D
     p.basis = MlsBasis::kQuadratic;
     p.support = 3.0 * h;
   } else {
