@@ -64,14 +64,49 @@ TEST(SurfaceForce, PerParticleForceIsSigmaKappaDxInward2d) {
 }
 
 TEST(SurfaceForce, ClosedSphereSumsToEightPiR) {
-  const Case c = drop_case(3, 2.0e-3);
-  Simulation<3> sim(c, fill_bodies<3>(c));
-  // The outer layer sits half a spacing inside the sphere.
-  const double layer = 2.0e-3 - 0.5 * 2.5e-4;
-  const double total = inward_force_over_sigma(sim, 2.5) / layer;
-  std::printf("3D drop R = 8 dx: sum of inward force / (sigma R_layer) = %.4f (8 pi = %.4f)\n",
-              total, 8 * std::numbers::pi);
-  EXPECT_NEAR(total, 8 * std::numbers::pi, 0.03 * 8 * std::numbers::pi);
+  // With the paper's patch dx^2 and with the measured one (delta = "patch").
+  for (const char* delta : {"spacing", "patch"}) {
+    Case c = drop_case(3, 2.0e-3);
+    c.surface.delta = delta;
+    Simulation<3> sim(c, fill_bodies<3>(c));
+    // The outer layer sits half a spacing inside the sphere.
+    const double layer = 2.0e-3 - 0.5 * 2.5e-4;
+    const double total = inward_force_over_sigma(sim, 2.5) / layer;
+    std::printf("3D drop R = 8 dx, delta %s: sum of inward force / (sigma R_layer) = %.4f "
+                "(8 pi = %.4f)\n", delta, total, 8 * std::numbers::pi);
+    EXPECT_NEAR(total, 8 * std::numbers::pi, 0.03 * 8 * std::numbers::pi) << delta;
+  }
+}
+
+TEST(SurfaceForce, MeasuredPatchKeepsTheClosedSumWhereTheSurfaceSpreads) {
+  // A ring of surface particles spaced s along a circle of radius R = 16 h, curvature and
+  // normals exact: with delta = "patch" the inward forces sum to 2 pi sigma whatever s is; the
+  // paper's patch dx would give 2 pi dx / s on a surface that has stretched.
+  const double h = 2.5e-4, radius = 16 * h, sigma = 2.5;
+  std::printf("ring of R = 16 h: sum of inward force / sigma with the measured patch\n");
+  for (const double spacing : {1.0, 1.2, 1.4, 1.7}) {
+    const auto n = static_cast<int>(std::round(2 * std::numbers::pi * radius / (spacing * h)));
+    ParticleStore<2> ring;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * std::numbers::pi * k / n;
+      const Vec<2> e(std::cos(a), std::sin(a));
+      ring.add(radius * e, Vec<2>::Zero(), 1.0, 1000.0, 0);
+      ring.surface.back() = 1;
+      ring.normal.back() = e;
+      ring.curvature.back() = 1.0 / radius;
+      ring.volume.back() = h * h;
+    }
+    CellList<2> cells;
+    cells.build(ring.position, ring.owned, 2.0 * h * 1.04);
+    surface_tension_force_measured_patch(ring, cells, h, sigma);
+    double total = 0.0;
+    for (std::size_t i = 0; i < ring.owned; ++i) {
+      total += -ring.volume[i] * ring.body_force[i].dot(ring.normal[i]) / sigma;
+    }
+    std::printf("  spacing %.1f h (%d particles): %.4f (2 pi = %.4f)\n", spacing, n, total,
+                2 * std::numbers::pi);
+    EXPECT_NEAR(total, 2 * std::numbers::pi, 0.01 * 2 * std::numbers::pi) << spacing;
+  }
 }
 
 template <int Dim>

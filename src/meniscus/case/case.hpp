@@ -35,6 +35,7 @@ struct DiscretizationParams {
   double xsph_epsilon = 0.5;      // Eq 4
   int reorder_every = 50;         // steps between cell reorderings (0: never)
   std::string density = "summation";  // summation (Eqs 1-2, the paper's) | continuity
+  std::string viscous_gradient = "plain";  // plain | corrected (viscous_stress.hpp)
   double density_diffusion = 0.0;  // delta of the delta-SPH density diffusion (0: off)
   double shifting = 0.0;          // particle shifting coefficient A (0: off; particle_shifting.hpp)
 

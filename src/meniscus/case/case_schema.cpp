@@ -147,6 +147,20 @@ std::vector<KeySpec> build_schema() {
                  const KeyValue& v) { c.discretization.density = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.discretization.density; }});
 
+  add({.path = "discretization.viscous_gradient",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("plain"),
+       .choices = {"plain", "corrected"},
+       .description = "velocity gradient of the viscous stress (Eq 6): plain (the paper's SPH "
+                      "gradient) or corrected (renormalised so that it is exact for linear "
+                      "velocity fields also on the free surface; viscous_stress.hpp)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.viscous_gradient = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return c.discretization.viscous_gradient;
+       }});
+
   add({.path = "discretization.density_diffusion",
        .type = T::kFloat,
        .presence = P::kDefault,
@@ -234,10 +248,12 @@ std::vector<KeySpec> build_schema() {
        .type = T::kString,
        .presence = P::kDefault,
        .default_value = std::string("spacing"),
-       .choices = {"spacing", "kernel"},
-       .description = "surface delta function of Eq 7: spacing (1/dx, the paper's) or kernel "
+       .choices = {"spacing", "kernel", "patch"},
+       .description = "surface delta function of Eq 7: spacing (1/dx, the paper's), kernel "
                       "(2 n . sum V_j grad W_ij, the value that balances the scheme's own "
-                      "pressure push at the Laplace pressure; surface_force.hpp)",
+                      "pressure push at the Laplace pressure) or patch (the interface area "
+                      "each surface particle carries, measured from the spacing of the surface "
+                      "particles around it; surface_force.hpp)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.delta = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.delta; }});
   add({.path = "surface.force_spread",

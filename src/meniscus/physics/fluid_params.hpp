@@ -9,6 +9,7 @@ struct SphParams {
   double xsph_epsilon = 0.5;     // epsilon in Eq 4
   double smoothing_length = 2.5e-4;
   bool continuity = false;       // density from the continuity equation instead of Eqs 1-2
+  bool corrected_viscous_gradient = false;  // renormalised grad v in Eq 6
   double density_diffusion = 0.0;  // delta of the delta-SPH term (continuity only)
 };
 

@@ -1,6 +1,7 @@
 #include "meniscus/physics/surface_force.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -73,6 +74,82 @@ void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellLis
   }
 }
 
+namespace {
+
+// The surface-particle number density sum_j W_{dim-1}(r_ij) of a regular arrangement of spacing
+// s (a row in 2D, a square grid in 3D: the layered fill's rings), tabulated for s / h in
+// [kLow, 2): strictly decreasing there, so a measured density gives back the spacing.
+template <int Dim>
+class SpacingFromSurfaceDensity {
+ public:
+  static constexpr double kLow = 0.5, kHigh = 2.0;
+  static constexpr int kSamples = 600;
+
+  SpacingFromSurfaceDensity() {
+    const CubicSpline<Dim - 1> w(1.0);
+    for (int k = 0; k <= kSamples; ++k) {
+      const double s = kLow + (kHigh - kLow) * k / kSamples;
+      double sum = 0.0;
+      for (int a = -4; a <= 4; ++a) {
+        if constexpr (Dim == 2) {
+          sum += w.value(std::abs(a) * s);
+        } else {
+          for (int b = -4; b <= 4; ++b) sum += w.value(std::hypot(a, b) * s);
+        }
+      }
+      density_[k] = sum;
+    }
+  }
+
+  // Spacing / h for a density (times h^(dim-1)); clamped to the table's range.
+  double spacing(double density) const {
+    if (density >= density_[0]) return kLow;
+    if (density <= density_[kSamples]) return kHigh;
+    int lo = 0, hi = kSamples;  // density_[lo] > density >= density_[hi]
+    while (hi - lo > 1) {
+      const int mid = (lo + hi) / 2;
+      (density_[mid] > density ? lo : hi) = mid;
+    }
+    const double t = (density_[lo] - density) / (density_[lo] - density_[hi]);
+    return kLow + (kHigh - kLow) * (lo + t) / kSamples;
+  }
+
+ private:
+  std::array<double, kSamples + 1> density_{};
+};
+
+}  // namespace
+
+template <int Dim>
+void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                                          double smoothing_length, double surface_tension) {
+  static const SpacingFromSurfaceDensity<Dim> calibration;
+  const std::size_t owned = store.owned;
+  const double h = smoothing_length;
+  const CubicSpline<Dim - 1> surface_kernel(h);
+  const double support2 = surface_kernel.support_radius() * surface_kernel.support_radius();
+  const double w0 = surface_kernel.value(0.0);
+  const double h_power = std::pow(h, Dim - 1);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store.surface[i]) {
+      store.body_force[i] = Vec<Dim>::Zero();
+      continue;
+    }
+    const Vec<Dim>& ni = store.normal[i];
+    double density = w0;  // surface particles per unit area around i
+    for (const std::uint32_t j : cells.neighbours(i)) {
+      if (!store.surface[j] || ni.dot(store.normal[j]) <= 0.0) continue;
+      const double r2 = (store.position[i] - store.position[j]).squaredNorm();
+      if (r2 < support2) density += surface_kernel.value(std::sqrt(r2));
+    }
+    const double spacing = calibration.spacing(density * h_power) * h;
+    const double patch = std::pow(spacing, Dim - 1);
+    store.body_force[i] =
+        (-surface_tension * patch / store.volume[i] * store.curvature[i]) * store.normal[i];
+  }
+}
+
 std::uint32_t ConnectedPieces::find(std::uint32_t i) {
   while (parent_[i] != i) {
     parent_[i] = parent_[parent_[i]];  // path halving
@@ -140,6 +217,10 @@ template void surface_tension_force_kernel_delta<2>(ParticleStore<2>&, const Cel
                                                     const CubicSpline<2>&, double);
 template void surface_tension_force_kernel_delta<3>(ParticleStore<3>&, const CellList<3>&,
                                                     const CubicSpline<3>&, double);
+template void surface_tension_force_measured_patch<2>(ParticleStore<2>&, const CellList<2>&,
+                                                      double, double);
+template void surface_tension_force_measured_patch<3>(ParticleStore<3>&, const CellList<3>&,
+                                                      double, double);
 template void spread_surface_force<2>(ParticleStore<2>&, const CellList<2>&,
                                       const CubicSpline<2>&, std::vector<Vec<2>>&);
 template void spread_surface_force<3>(ParticleStore<3>&, const CellList<3>&,

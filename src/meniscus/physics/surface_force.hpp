@@ -38,6 +38,19 @@ template <int Dim>
 void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                                         const CubicSpline<Dim>& kernel, double surface_tension);
 
+// Eq 7 with the interface patch each surface particle carries measured instead of assumed
+// ([surface] delta = "patch"): the number density of surface particles around i,
+// sum_j W_{dim-1}(r_ij) over the particle and its surface neighbours on the same face
+// (n_i . n_j > 0), W_{dim-1} the cubic spline one dimension down, is turned back into the
+// spacing s_i of a regular row (2D) or square grid (3D) with that density, and the patch is
+// s_i^(dim-1). On a surface spaced dx that is the paper's dx^(dim-1); where the surface has
+// stretched and its particles spread apart, each carries the larger patch, so the force per
+// unit area stays sigma kappa:
+//   f_i = -sigma kappa_i n_i s_i^(dim-1) / V_i.
+template <int Dim>
+void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                                          double smoothing_length, double surface_tension);
+
 // The force spread over the kernel ([surface] force_spread = "kernel"), the "smoothed version"
 // the paper's conclusion calls for: Eq 7 on one layer is a discontinuity that the truncated
 // kernel sums of the pressure cannot balance particle by particle. Each surface particle's force

@@ -1,19 +1,36 @@
 #include "meniscus/physics/viscous_stress.hpp"
 
-namespace meniscus {
+#include <Eigen/LU>
+#include <cmath>
 
-template <int Dim>
-void viscous_stress(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                    const CubicSpline<Dim>& kernel, double viscosity) {
+namespace meniscus {
+namespace {
+
+template <int Dim, bool kCorrected>
+void stress_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                 const CubicSpline<Dim>& kernel, double viscosity) {
   const std::size_t owned = store.owned;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
     const Vec<Dim> xi = store.position[i];
     const Vec<Dim> vi = store.velocity[i];
     Mat<Dim> grad_v = Mat<Dim>::Zero();  // -(grad v)_ab accumulated as sum V_j v_ij,a dW_b
+    Mat<Dim> moment = Mat<Dim>::Zero();  // -sum V_j x_ij (x) grad W_ij: I in a full support
     for (const std::uint32_t j : cells.neighbours(i)) {
-      const Vec<Dim> grad_w = kernel.gradient(xi - store.position[j]);
+      const Vec<Dim> x_ij = xi - store.position[j];
+      const Vec<Dim> grad_w = kernel.gradient(x_ij);
       grad_v.noalias() += (store.volume[j] * (vi - store.velocity[j])) * grad_w.transpose();
+      if constexpr (kCorrected) moment.noalias() -= (store.volume[j] * x_ij) * grad_w.transpose();
+    }
+    if constexpr (kCorrected) {
+      // The gradient exact for linear fields, -sum V_j v_ij (x) (B_i grad W_ij) with B_i the
+      // inverse of the moment matrix, where the moment matrix is invertible (not an isolated
+      // particle, a pair or a straight filament); the plain gradient elsewhere.
+      bool invertible = false;
+      Mat<Dim> inverse;
+      double determinant = 0.0;
+      moment.computeInverseAndDetWithCheck(inverse, determinant, invertible, 1e-3);
+      if (invertible) grad_v = grad_v * inverse;
     }
     const double divergence = -grad_v.trace();
     store.stress[i] = -viscosity * (grad_v + grad_v.transpose()) -
@@ -21,9 +38,18 @@ void viscous_stress(ParticleStore<Dim>& store, const CellList<Dim>& cells,
   }
 }
 
+}  // namespace
+
+template <int Dim>
+void viscous_stress(ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                    const CubicSpline<Dim>& kernel, double viscosity, bool corrected) {
+  corrected ? stress_pass<Dim, true>(store, cells, kernel, viscosity)
+            : stress_pass<Dim, false>(store, cells, kernel, viscosity);
+}
+
 template void viscous_stress<2>(ParticleStore<2>&, const CellList<2>&, const CubicSpline<2>&,
-                                double);
+                                double, bool);
 template void viscous_stress<3>(ParticleStore<3>&, const CellList<3>&, const CubicSpline<3>&,
-                                double);
+                                double, bool);
 
 }  // namespace meniscus

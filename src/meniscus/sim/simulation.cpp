@@ -37,6 +37,7 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
       dt_(limits_.dt()) {
   params_.continuity = c.discretization.density == "continuity";
   params_.density_diffusion = params_.continuity ? c.discretization.density_diffusion : 0.0;
+  params_.corrected_viscous_gradient = c.discretization.viscous_gradient == "corrected";
   shifting_ = c.discretization.shifting;
   density_next_.resize(store_.size());
   order_.reserve(store_.size());
@@ -50,6 +51,7 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
     smoothing_passes_ = static_cast<int>(c.surface.smoothing);
     spread_force_ = c.surface.force_spread == "kernel";
     kernel_delta_ = c.surface.delta == "kernel";
+    measured_patch_ = c.surface.delta == "patch";
     correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction == "per_piece";
   }
   refresh();
@@ -141,6 +143,9 @@ void Simulation<Dim>::evaluate() {
   if (surface_ && surface_tension_ > 0.0) {
     if (kernel_delta_) {
       surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_);
+    } else if (measured_patch_) {
+      surface_tension_force_measured_patch(store_, cells_, kernel_.smoothing_length(),
+                                           surface_tension_);
     } else {
       surface_tension_force(store_, surface_tension_, spacing_);  // Eq 7
     }
@@ -154,7 +159,10 @@ void Simulation<Dim>::evaluate() {
     if (spread_force_) spread_surface_force(store_, cells_, kernel_, spread_scratch_);
   }
   clock.charge(stage_seconds_.reconstruction);
-  if (params_.viscosity > 0.0) viscous_stress(store_, cells_, kernel_, params_.viscosity);  // Eq 6
+  if (params_.viscosity > 0.0) {
+    viscous_stress(store_, cells_, kernel_, params_.viscosity,
+                   params_.corrected_viscous_gradient);  // Eq 6
+  }
   momentum_and_xsph(store_, cells_, kernel_, params_);  // Eqs 3-4
   clock.charge(stage_seconds_.forces);
 }

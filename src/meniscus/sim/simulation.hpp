@@ -134,6 +134,7 @@ class Simulation {
   int smoothing_passes_ = 0;
   bool spread_force_ = false;
   bool kernel_delta_ = false;
+  bool measured_patch_ = false;  // [surface] delta = "patch"
   std::vector<Vec<Dim>> spread_scratch_;
   double shifting_ = 0.0;
   std::vector<Vec<Dim>> shift_;
