@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <regex>
 #include <string>
 
 #include "drop_dynamics_support.hpp"
+#include "meniscus/case/case_reader.hpp"
 
 namespace meniscus {
 namespace {
@@ -43,6 +45,15 @@ TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
   Case c = surface_drop_case(2, 4.0e-3, 1.25e-4, 1.0, 24.2);
   c.bodies[0].fill = "packed";
   const auto m = measure_mode_two<2>(c, 0.014);
+  EXPECT_NEAR(m.rel_error, 0.0, 0.03);
+}
+
+TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
+  // The paper's coarsest 2D drop as cases/oscillating_drop_2d.toml runs it (810 particles,
+  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms.
+  const Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
+                                "oscillating_drop_2d.toml");
+  const auto m = measure_mode_two<2>(c, 0.0135);
   EXPECT_NEAR(m.rel_error, 0.0, 0.03);
 }
 

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <numbers>
 
 #include "meniscus/setup/fill.hpp"
@@ -161,6 +163,43 @@ TEST(SurfaceForce, CorrectionRemovesTheNetForceOfEachPiece) {
     }
     EXPECT_LT(f.norm() / scale, 1e-14);
   }
+}
+
+// Net torque of the surface force of each piece about the origin, and the scale sum |x| |F|.
+template <int Dim>
+std::pair<std::vector<double>, double> piece_torques(const Simulation<Dim>& sim) {
+  const auto& p = sim.particles();
+  std::vector<Vec<3>> torque(sim.pieces().count(), Vec<3>::Zero());
+  double scale = 0.0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    Vec<3> x = Vec<3>::Zero(), f = Vec<3>::Zero();
+    x.head<Dim>() = p.position[i];
+    f.head<Dim>() = p.volume[i] * p.body_force[i];
+    torque[sim.pieces().piece(i)] += x.cross(f);
+    scale += x.norm() * f.norm();
+  }
+  std::vector<double> norms;
+  for (const Vec<3>& t : torque) norms.push_back(t.norm());
+  return {norms, scale};
+}
+
+TEST(SurfaceForce, AngularCorrectionRemovesTheNetTorqueOfEachPiece) {
+  Case c = pair_case();
+  c.surface.momentum_correction = "per_piece";
+  Simulation<2> force_only(c, fill_bodies<2>(c));
+  c.surface.momentum_correction = "per_piece_angular";
+  Simulation<2> angular(c, fill_bodies<2>(c));
+  const auto [before, scale] = piece_torques(force_only);
+  const auto [after, scale_after] = piece_torques(angular);
+  const double force_scale_ = force_scale(angular.particles());
+  std::printf("largest net surface torque of a piece / sum |x| |F|: %.3e with the force "
+              "correction, %.3e with the angular one\n",
+              *std::max_element(before.begin(), before.end()) / scale,
+              *std::max_element(after.begin(), after.end()) / scale_after);
+  EXPECT_GT(*std::max_element(before.begin(), before.end()), 1e-9 * scale);
+  for (const double t : after) EXPECT_LT(t, 1e-14 * scale_after);
+  // The rotation force adds no net force.
+  EXPECT_LT(net_force(angular.particles()).norm() / force_scale_, 1e-14);
 }
 
 TEST(SurfaceForce, PiecesFollowContact) {

@@ -236,10 +236,12 @@ std::vector<KeySpec> build_schema() {
        .type = T::kString,
        .presence = P::kDefault,
        .default_value = std::string("per_piece"),
-       .choices = {"per_piece", "none"},
+       .choices = {"per_piece", "per_piece_angular", "none"},
        .description = "the paper's surface force is not pairwise: per_piece removes each "
                       "connected piece of fluid's net surface force evenly over its surface "
-                      "particles (momentum conserved to round-off); none keeps Eq 7 as it is",
+                      "particles (momentum conserved to round-off); per_piece_angular also "
+                      "removes its net torque by a rigid-rotation force over them (angular "
+                      "momentum too); none keeps Eq 7 as it is",
        .set = [](Case& c, std::size_t,
                  const KeyValue& v) { c.surface.momentum_correction = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.momentum_correction; }});

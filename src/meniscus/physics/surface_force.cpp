@@ -1,6 +1,7 @@
 #include "meniscus/physics/surface_force.hpp"
 
 #include <algorithm>
+#include <Eigen/LU>
 #include <array>
 #include <cmath>
 #include <numeric>
@@ -211,6 +212,65 @@ double remove_net_surface_force(ParticleStore<Dim>& store, const ConnectedPieces
   return largest;
 }
 
+namespace {
+
+template <int Dim>
+Vec<3> lift(const Vec<Dim>& v) {
+  Vec<3> out = Vec<3>::Zero();
+  out.template head<Dim>() = v;
+  return out;
+}
+
+}  // namespace
+
+template <int Dim>
+double remove_net_surface_torque(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
+                                 PieceRotation& w) {
+  const std::size_t owned = store.owned, count = pieces.count();
+  w.volume.assign(count, 0.0);
+  w.centroid.assign(count, Vec<3>::Zero());
+  w.torque.assign(count, Vec<3>::Zero());
+  w.inertia.assign(count, Mat<3>::Zero());
+  // Serial, as the force correction: sums independent of the thread count.
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store.surface[i]) continue;
+    const std::uint32_t p = pieces.piece(i);
+    w.volume[p] += store.volume[i];
+    w.centroid[p] += store.volume[i] * lift<Dim>(store.position[i]);
+  }
+  for (std::size_t p = 0; p < count; ++p) {
+    if (w.volume[p] > 0.0) w.centroid[p] /= w.volume[p];
+  }
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store.surface[i]) continue;
+    const std::uint32_t p = pieces.piece(i);
+    const Vec<3> r = lift<Dim>(store.position[i]) - w.centroid[p];
+    w.torque[p] += store.volume[i] * r.cross(lift<Dim>(store.body_force[i]));
+    w.inertia[p] += store.volume[i] * (r.squaredNorm() * Mat<3>::Identity() - r * r.transpose());
+  }
+  double largest = 0.0;
+  std::vector<Vec<3>>& spin = w.torque;  // reused: the rotation rate w of each piece
+  for (std::size_t p = 0; p < count; ++p) {
+    largest = std::max(largest, w.torque[p].norm());
+    if constexpr (Dim == 2) {
+      const double moment = w.inertia[p](2, 2);
+      spin[p] = moment > 0.0 ? Vec<3>(0.0, 0.0, -w.torque[p].z() / moment) : Vec<3>::Zero();
+    } else {
+      // A piece whose surface particles lie on a line has a singular inertia: no torque to take.
+      const Eigen::FullPivLU<Mat<3>> lu(w.inertia[p]);
+      spin[p] = lu.rank() == 3 ? Vec<3>(-lu.solve(w.torque[p])) : Vec<3>::Zero();
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (!store.surface[i]) continue;
+    const std::uint32_t p = pieces.piece(i);
+    const Vec<3> g = spin[p].cross(lift<Dim>(store.position[i]) - w.centroid[p]);
+    store.body_force[i] += g.template head<Dim>();
+  }
+  return largest;
+}
+
 template void surface_tension_force<2>(ParticleStore<2>&, double, double);
 template void surface_tension_force<3>(ParticleStore<3>&, double, double);
 template void surface_tension_force_kernel_delta<2>(ParticleStore<2>&, const CellList<2>&,
@@ -231,5 +291,9 @@ template double remove_net_surface_force<2>(ParticleStore<2>&, const ConnectedPi
                                             std::vector<Vec<2>>&, std::vector<double>&);
 template double remove_net_surface_force<3>(ParticleStore<3>&, const ConnectedPieces&,
                                             std::vector<Vec<3>>&, std::vector<double>&);
+template double remove_net_surface_torque<2>(ParticleStore<2>&, const ConnectedPieces&,
+                                             PieceRotation&);
+template double remove_net_surface_torque<3>(ParticleStore<3>&, const ConnectedPieces&,
+                                             PieceRotation&);
 
 }  // namespace meniscus

@@ -94,4 +94,21 @@ template <int Dim>
 double remove_net_surface_force(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
                                 std::vector<Vec<Dim>>& net_force, std::vector<double>& surface_volume);
 
+// The angular counterpart ([surface] momentum_correction = "per_piece_angular", after the
+// force correction): each piece's net torque of the surface force about the centroid c of its
+// surface particles, T = sum_i V_i (x_i - c) x f_i, is removed by a rigid-rotation force per
+// unit volume g_i = w x (x_i - c) over the same particles, with w solving
+// sum_i V_i (x_i - c) x (w x (x_i - c)) = -T (2D: w = -T / sum V_i |x_i - c|^2). It adds no net
+// force (sum V_i (x_i - c) = 0), so linear momentum stays conserved, and the surface force then
+// conserves angular momentum as well. Returns the largest torque removed.
+struct PieceRotation {
+  std::vector<double> volume;
+  std::vector<Vec<3>> centroid;  // 2D uses the first two components
+  std::vector<Vec<3>> torque;    // 2D: z only
+  std::vector<Mat<3>> inertia;   // 2D: (2, 2) only
+};
+template <int Dim>
+double remove_net_surface_torque(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
+                                 PieceRotation& work);
+
 }  // namespace meniscus

@@ -52,7 +52,8 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
     spread_force_ = c.surface.force_spread == "kernel";
     kernel_delta_ = c.surface.delta == "kernel";
     measured_patch_ = c.surface.delta == "patch";
-    correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction == "per_piece";
+    correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction != "none";
+    correct_torque_ = correct_momentum_ && c.surface.momentum_correction == "per_piece_angular";
   }
   refresh();
 }
@@ -155,6 +156,7 @@ void Simulation<Dim>::evaluate() {
         pieces_stale_ = false;
       }
       removed_net_force_ = remove_net_surface_force(store_, pieces_, piece_force_, piece_volume_);
+      if (correct_torque_) remove_net_surface_torque(store_, pieces_, piece_rotation_);
     }
     if (spread_force_) spread_surface_force(store_, cells_, kernel_, spread_scratch_);
   }

@@ -129,6 +129,8 @@ class Simulation {
   bool pieces_stale_ = true;  // the lists changed since pieces_ was labelled
   std::vector<Vec<Dim>> piece_force_;
   std::vector<double> piece_volume_;
+  PieceRotation piece_rotation_;  // momentum_correction = "per_piece_angular"
+  bool correct_torque_ = false;
   double removed_net_force_ = 0.0;
   StageSeconds stage_seconds_;
   int smoothing_passes_ = 0;
