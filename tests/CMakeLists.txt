@@ -24,5 +24,6 @@ file(GLOB MENISCUS_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 add_executable(meniscus_validation_tests ${MENISCUS_VALIDATION_SOURCES})
 target_compile_options(meniscus_validation_tests PRIVATE -Wall -Wextra)
 target_link_libraries(meniscus_validation_tests PRIVATE meniscus_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(meniscus_validation_tests PRIVATE MENISCUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(meniscus_validation_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS "validation" ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

@@ -1,8 +1,9 @@
 // Drops under surface tension in the default suite, reduced from the paper's benchmarks so they
 // run in a few minutes: the static Laplace pressure in 2D and 3D, the mode-2 frequency of a
-// reduced 3D drop (within 5 %) and of a 2D drop at R = 32 dx started with a mode-2 velocity
-// from the round drop (within 3 %). The paper's 798-particle target, which this code does not
-// meet yet, is a "validation"-label test in tests/validation/; numbers in docs/validation.md.
+// reduced 3D drop (within 5 %), of a 2D drop at R = 32 dx started with a mode-2 velocity from
+// the round drop (within 3 %), and of the paper's 798-particle drop as its case file runs it,
+// one period (within 3 %). The paper's 3224-particle target, which this code does not meet
+// yet, is a "validation"-label test in tests/validation/; numbers in docs/validation.md.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,7 +51,7 @@ TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
 
 TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
   // The paper's coarsest 2D drop as cases/oscillating_drop_2d.toml runs it (810 particles,
-  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms.
+  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured +1.14 % (85 s on one core).
   const Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
                                 "oscillating_drop_2d.toml");
   const auto m = measure_mode_two<2>(c, 0.0135);

@@ -1,23 +1,28 @@
-// The paper's reduced targets, as the issue states them, with their tolerances. They are in the
-// "validation" label (not the default suite) because this code does not meet them yet: the
-// measured numbers and the investigation are in docs/validation.md. Run them with
+// The paper's targets that this code does not meet yet, as the issue states them, with their
+// tolerances. They are in the "validation" label (not the default suite): they fail, and they
+// take minutes. The measured numbers and the investigation are in docs/validation.md. Run with
 //   ctest --test-dir build -L validation --output-on-failure
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "../drop_dynamics_support.hpp"
+#include "meniscus/case/case_reader.hpp"
 
 namespace meniscus {
 namespace {
 
 using testing::measure_mode_two;
-using testing::surface_drop_case;
 
-// Measured: +11.2 % (827 particles, relaxed fill, continuity density, shifting 0.01).
-TEST(PaperTargets, OscillatingDrop798OnePeriodWithinThreePercent) {
-  // cases/oscillating_drop_2d.toml: R = 4 mm, dx = 0.25 mm, aspect ratio 1.1, one period.
-  const Case c = surface_drop_case(2, 4.0e-3, 2.5e-4, 1.1);
-  const auto m = measure_mode_two<2>(c, 0.0135);
-  EXPECT_NEAR(m.rel_error, 0.0, 0.03);
+// The paper's 3224-particle drop (cases/oscillating_drop_2d_3224.toml: R = 4 mm at dx = 0.125 mm,
+// aspect ratio 1.1, sigma = 2.5), two periods of 13.0 ms. The paper's max error over its
+// sigma sweep is 0.43 %; validate-paper measured up to 1.03 % over six sigmas (+0.81 % at 2,
+// +1.03 % at 3), about 5 minutes on one core.
+TEST(PaperTargets, OscillatingDrop3224WithinThePapersError) {
+  const Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
+                                "oscillating_drop_2d_3224.toml");
+  const auto m = measure_mode_two<2>(c, 0.026);
+  EXPECT_NEAR(m.rel_error, 0.0, 0.0043);
 }
 
 }  // namespace

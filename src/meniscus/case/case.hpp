@@ -48,7 +48,8 @@ struct SurfaceCaseParams {
   std::string shepard = "converged";   // converged | lagged reading of Eq 2
   double detection_radius = 1.0;       // r / h of the coverage circle (2D) or sphere (3D)
   std::string reconstruction = "paper";  // paper | high_order
-  std::string momentum_correction = "per_piece";  // per_piece | none (net surface force kept)
+  std::string momentum_correction = "per_piece";  // per_piece | per_piece_angular | none
+  double interface_offset = 0.0;  // d / dx of the curvature offset (surface_force.hpp)
   std::string delta = "spacing";  // spacing (1/dx, Eq 7) | kernel (surface_force.hpp)
   std::string force_spread = "surface";  // surface (Eq 7 on the surface layer) | kernel
   std::int64_t smoothing = 0;          // passes of curvature / normal smoothing along the surface

@@ -52,6 +52,7 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
     spread_force_ = c.surface.force_spread == "kernel";
     kernel_delta_ = c.surface.delta == "kernel";
     measured_patch_ = c.surface.delta == "patch";
+    interface_offset_ = c.surface.interface_offset * c.discretization.spacing;
     correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction != "none";
     correct_torque_ = correct_momentum_ && c.surface.momentum_correction == "per_piece_angular";
   }
@@ -140,6 +141,7 @@ void Simulation<Dim>::evaluate() {
       smooth_surface_geometry(store_, cells_, kernel_, smoothing_passes_, smooth_curvature_,
                               smooth_normal_);
     }
+    if (interface_offset_ > 0.0) offset_curvature_to_interface(store_, interface_offset_);
   }
   if (surface_ && surface_tension_ > 0.0) {
     if (kernel_delta_) {

@@ -137,6 +137,7 @@ class Simulation {
   bool spread_force_ = false;
   bool kernel_delta_ = false;
   bool measured_patch_ = false;  // [surface] delta = "patch"
+  double interface_offset_ = 0.0;  // m, [surface] interface_offset times dx
   std::vector<Vec<Dim>> spread_scratch_;
   double shifting_ = 0.0;
   std::vector<Vec<Dim>> shift_;
