@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <vector>
 
 #include "meniscus/analysis/damped_fit.hpp"
 #include "meniscus/analysis/theory.hpp"
+#include "meniscus/case/case_reader.hpp"
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/simulation.hpp"
 #include "test_support.hpp"
@@ -77,6 +79,13 @@ ModeTwo measure_mode_two(const Case& c, double end) {
               Dim, sim.particles().owned, m.fit.omega, m.fit.omega_sigma, m.omega_theory,
               m.rel_error, m.fit.gamma, m.fit.rms_relative);
   return m;
+}
+
+// The same for a case file of cases/ as it stands (MENISCUS_SOURCE_DIR).
+template <int Dim>
+ModeTwo measure_case_file_mode_two(const char* file, double end) {
+  return measure_mode_two<Dim>(
+      read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" / file), end);
 }
 
 // Mean pressure of the particles within half the radius, averaged over the last half of the

@@ -50,8 +50,9 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
     spacing_ = c.discretization.spacing;
     smoothing_passes_ = static_cast<int>(c.surface.smoothing);
     spread_force_ = c.surface.force_spread == "kernel";
-    kernel_delta_ = c.surface.delta == "kernel";
-    measured_patch_ = c.surface.delta == "patch";
+    delta_ = c.surface.delta == "kernel"  ? SurfaceDelta::kKernel
+             : c.surface.delta == "patch" ? SurfaceDelta::kPatch
+                                          : SurfaceDelta::kSpacing;
     interface_offset_ = c.surface.interface_offset * c.discretization.spacing;
     correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction != "none";
     correct_torque_ = correct_momentum_ && c.surface.momentum_correction == "per_piece_angular";
@@ -144,13 +145,17 @@ void Simulation<Dim>::evaluate() {
     if (interface_offset_ > 0.0) offset_curvature_to_interface(store_, interface_offset_);
   }
   if (surface_ && surface_tension_ > 0.0) {
-    if (kernel_delta_) {
-      surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_);
-    } else if (measured_patch_) {
-      surface_tension_force_measured_patch(store_, cells_, kernel_.smoothing_length(),
-                                           surface_tension_);
-    } else {
-      surface_tension_force(store_, surface_tension_, spacing_);  // Eq 7
+    switch (delta_) {
+      case SurfaceDelta::kKernel:
+        surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_);
+        break;
+      case SurfaceDelta::kPatch:
+        surface_tension_force_measured_patch(store_, cells_, kernel_.smoothing_length(),
+                                             surface_tension_);
+        break;
+      case SurfaceDelta::kSpacing:
+        surface_tension_force(store_, surface_tension_, spacing_);  // Eq 7
+        break;
     }
     if (correct_momentum_) {
       if (pieces_stale_) {

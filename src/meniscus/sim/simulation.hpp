@@ -135,8 +135,8 @@ class Simulation {
   StageSeconds stage_seconds_;
   int smoothing_passes_ = 0;
   bool spread_force_ = false;
-  bool kernel_delta_ = false;
-  bool measured_patch_ = false;  // [surface] delta = "patch"
+  // [surface] delta: which of Eq 7's delta functions (surface_force.hpp).
+  enum class SurfaceDelta { kSpacing, kKernel, kPatch } delta_ = SurfaceDelta::kSpacing;
   double interface_offset_ = 0.0;  // m, [surface] interface_offset times dx
   std::vector<Vec<Dim>> spread_scratch_;
   double shifting_ = 0.0;
