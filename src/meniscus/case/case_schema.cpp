@@ -216,7 +216,9 @@ std::vector<KeySpec> build_schema() {
        .upper = at_most(2.0),
        .description = "radius of the coverage circle (2D) / sphere (3D) as a ratio to h; above "
                       "sqrt(3)/2, or a cubic lattice's second layer counts as surface (1/sqrt(2) "
-                      "in 2D); above 1, the neighbour lists reach 2r instead of 2h",
+                      "in 2D); above 1 the detection searches its own neighbour list to 2r (1.3 in "
+                      "the 3D collisions: packing holes inside merging drops are not surface, "
+                      "docs/validation.md)",
        .set = [](Case& c, std::size_t,
                  const KeyValue& v) { c.surface.detection_radius = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.detection_radius; }});

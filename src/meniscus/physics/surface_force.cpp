@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <vector>
 
 namespace meniscus {
 
@@ -131,36 +132,92 @@ class SpacingFromSurfaceDensity {
   std::array<double, kSamples + 1> density_{};
 };
 
+// The interface patch s_i^(dim-1) surface particle i carries, from the number density of the
+// surface particles on its face (surface_tension_force_measured_patch).
+template <int Dim>
+class MeasuredPatch {
+ public:
+  explicit MeasuredPatch(double smoothing_length)
+      : h_(smoothing_length),
+        kernel_(smoothing_length),
+        support2_(kernel_.support_radius() * kernel_.support_radius()),
+        w0_(kernel_.value(0.0)),
+        h_power_(std::pow(smoothing_length, Dim - 1)) {}
+
+  double operator()(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                    std::size_t i) const {
+    static const SpacingFromSurfaceDensity<Dim> calibration;
+    const Vec<Dim>& ni = store.normal[i];
+    double density = w0_;  // surface particles per unit area around i
+    for (const std::uint32_t j : cells.neighbours(i)) {
+      if (!store.surface[j] || ni.dot(store.normal[j]) <= 0.0) continue;
+      const double r2 = (store.position[i] - store.position[j]).squaredNorm();
+      if (r2 < support2_) density += kernel_.value(std::sqrt(r2));
+    }
+    return std::pow(calibration.spacing(density * h_power_) * h_, Dim - 1);
+  }
+
+ private:
+  double h_;
+  CubicSpline<Dim - 1> kernel_;
+  double support2_, w0_, h_power_;
+};
+
 }  // namespace
 
 template <int Dim>
 void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                                           double smoothing_length, double surface_tension) {
-  static const SpacingFromSurfaceDensity<Dim> calibration;
+  const MeasuredPatch<Dim> patch_of(smoothing_length);
   const std::size_t owned = store.owned;
-  const double h = smoothing_length;
-  const CubicSpline<Dim - 1> surface_kernel(h);
-  const double support2 = surface_kernel.support_radius() * surface_kernel.support_radius();
-  const double w0 = surface_kernel.value(0.0);
-  const double h_power = std::pow(h, Dim - 1);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
     if (!store.surface[i]) {
       store.body_force[i] = Vec<Dim>::Zero();
       continue;
     }
-    const Vec<Dim>& ni = store.normal[i];
-    double density = w0;  // surface particles per unit area around i
-    for (const std::uint32_t j : cells.neighbours(i)) {
-      if (!store.surface[j] || ni.dot(store.normal[j]) <= 0.0) continue;
-      const double r2 = (store.position[i] - store.position[j]).squaredNorm();
-      if (r2 < support2) density += surface_kernel.value(std::sqrt(r2));
-    }
-    const double spacing = calibration.spacing(density * h_power) * h;
-    const double patch = std::pow(spacing, Dim - 1);
+    const double patch = patch_of(store, cells, i);
     store.body_force[i] =
         (-surface_tension * patch / store.volume[i] * store.curvature[i]) * store.normal[i];
   }
+}
+
+namespace {
+
+// sum_i term(i) over the owned particles, in fixed blocks added in order: the same total at
+// any thread count.
+template <typename Term>
+double ordered_sum(std::size_t owned, const Term& term) {
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (owned + kBlock - 1) / kBlock;
+  std::vector<double> partial(blocks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double sum = 0.0;
+    for (std::size_t i = b * kBlock; i < std::min(owned, (b + 1) * kBlock); ++i) sum += term(i);
+    partial[b] = sum;
+  }
+  double total = 0.0;
+  for (const double p : partial) total += p;
+  return total;
+}
+
+}  // namespace
+
+template <int Dim>
+double measured_surface_area(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                             double smoothing_length) {
+  const MeasuredPatch<Dim> patch_of(smoothing_length);
+  return ordered_sum(store.owned, [&](std::size_t i) {
+    return store.surface[i] ? patch_of(store, cells, i) : 0.0;
+  });
+}
+
+template <int Dim>
+double surface_force_power(const ParticleStore<Dim>& store) {
+  return ordered_sum(store.owned, [&](std::size_t i) {
+    return store.volume[i] * store.body_force[i].dot(store.velocity[i]);
+  });
 }
 
 std::uint32_t ConnectedPieces::find(std::uint32_t i) {
@@ -299,6 +356,10 @@ template void spread_surface_force<2>(ParticleStore<2>&, const CellList<2>&,
                                       const CubicSpline<2>&, std::vector<Vec<2>>&);
 template void spread_surface_force<3>(ParticleStore<3>&, const CellList<3>&,
                                       const CubicSpline<3>&, std::vector<Vec<3>>&);
+template double measured_surface_area<2>(const ParticleStore<2>&, const CellList<2>&, double);
+template double measured_surface_area<3>(const ParticleStore<3>&, const CellList<3>&, double);
+template double surface_force_power<2>(const ParticleStore<2>&);
+template double surface_force_power<3>(const ParticleStore<3>&);
 template void ConnectedPieces::label<2>(const CellList<2>&, std::size_t);
 template void ConnectedPieces::label<3>(const CellList<3>&, std::size_t);
 template double remove_net_surface_force<2>(ParticleStore<2>&, const ConnectedPieces&,

@@ -60,6 +60,19 @@ template <int Dim>
 void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                                           double smoothing_length, double surface_tension);
 
+// The interface area sum_i s_i^(dim-1) over the surface particles, with the patch of
+// surface_tension_force_measured_patch (m^2 in 3D, m in 2D). Needs the normals of the last
+// reconstruction. sigma times it is the surface energy of the energy budget (diagnostics.csv).
+template <int Dim>
+double measured_surface_area(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
+                             double smoothing_length);
+
+// The power of the surface force, sum_i V_i f_i . v_i (W in 3D, W/m in 2D), with f_i in
+// store.body_force: integrated over a run it should match minus the change of sigma times the
+// area, and any surplus is energy the discrete force injects.
+template <int Dim>
+double surface_force_power(const ParticleStore<Dim>& store);
+
 // The force spread over the kernel ([surface] force_spread = "kernel"), the "smoothed version"
 // the paper's conclusion calls for: Eq 7 on one layer is a discontinuity that the truncated
 // kernel sums of the pressure cannot balance particle by particle. Each surface particle's force

@@ -4,6 +4,7 @@
 //   volume    = sum_i m_i / rho_i
 //   extent_x  = max_i x_i - min_i x_i
 //   angular momentum about the origin, sum_i m_i x_i x v_i (z component in 2D)
+//   surface_work, surface_energy: set by the simulation (below)
 // Sums are taken in fixed blocks of particles and the blocks added in order, so the values do
 // not depend on the thread count (needed for reproducible and bitwise-restartable runs).
 #include <limits>
@@ -32,6 +33,13 @@ struct Diagnostics {
   double max_speed = 0.0;
   double min_density = 0.0;
   double max_density = 0.0;
+  // The energy budget of the surface force (0 without surface tension): its work since t = 0,
+  // sum over steps of dt sum_i V_i f_i . v_i at the mid-step state that advances the velocities,
+  // and sigma times the interface area measured from the surface particles' spacing
+  // (measured_surface_area). An energy-consistent force has surface_work equal to the fall of
+  // surface_energy from its initial value.
+  double surface_work = 0.0;
+  double surface_energy = 0.0;
 };
 
 namespace detail {

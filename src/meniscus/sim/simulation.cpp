@@ -46,6 +46,7 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
     surface_.emplace(SurfaceParams{c.surface.detection_radius,
                                    reconstruction_of(c.surface.reconstruction),
                                    c.smoothing_length()});
+    wide_detection_ = detection_list_radius() > list_radius() * (1.0 + 1e-12);
     surface_tension_ = c.fluid.surface_tension;
     spacing_ = c.discretization.spacing;
     smoothing_passes_ = static_cast<int>(c.surface.smoothing);
@@ -69,9 +70,12 @@ void Simulation<Dim>::refresh() {
 
 template <int Dim>
 double Simulation<Dim>::list_radius() const {
-  double reach = kernel_.support_radius();
-  if (surface_) reach = std::max(reach, surface_search_radius<Dim>(surface_->params()));
-  return reach * (1.0 + kSkin);
+  return kernel_.support_radius() * (1.0 + kSkin);
+}
+
+template <int Dim>
+double Simulation<Dim>::detection_list_radius() const {
+  return surface_search_radius<Dim>(surface_->params()) * (1.0 + kSkin);
 }
 
 namespace {
@@ -95,6 +99,7 @@ class StageClock {
 template <int Dim>
 void Simulation<Dim>::build_lists() {
   cells_.build(store_.position, store_.owned, list_radius());
+  if (wide_detection_) detection_cells_.build(store_.position, store_.owned, detection_list_radius());
   // The pieces follow the lists; they are relabelled by the next evaluation that needs them,
   // once, however many times the lists were built in between (reordering, shifting).
   pieces_stale_ = true;
@@ -102,23 +107,23 @@ void Simulation<Dim>::build_lists() {
 
 template <int Dim>
 void Simulation<Dim>::rebuild_neighbours() {
-  build_lists();
   if (reorder_every_ > 0 && steps_ % reorder_every_ == 0) {
     // Reorder owned particles by cell so that neighbours sit close in memory; ghosts stay last.
+    cells_.build(store_.position, store_.owned, list_radius());
     order_.clear();
     for (const std::uint32_t k : cells_.cell_order()) {
       if (k < store_.owned) order_.push_back(k);
     }
     store_.permute(order_, permute_scratch_);
-    build_lists();
   }
+  build_lists();
 }
 
 template <int Dim>
 void Simulation<Dim>::evaluate() {
   const std::size_t owned = store_.owned;
   StageClock clock;
-  if (surface_) surface_->detect(store_, cells_);
+  if (surface_) surface_->detect(store_, detection_cells());
   clock.charge(stage_seconds_.detection);
   if (!params_.continuity) {
     summation_density(store_, cells_, kernel_, density_next_, density_work_, shepard_);  // Eqs 1-2
@@ -204,6 +209,8 @@ void Simulation<Dim>::step(double until) {
     ++skin_rebuilds_;
   }
   evaluate();
+  // The mid-step force and velocity are the ones that advance the velocities over dt.
+  if (surface_ && surface_tension_ > 0.0) surface_work_ += dt * surface_force_power(store_);
   correct_full_step(store_, dt, params_.continuity);
   time_ += dt;
   ++steps_;
@@ -261,12 +268,17 @@ Diagnostics<Dim> Simulation<Dim>::diagnostics() {
   d.step = steps_;
   d.time = time_;
   d.dt = dt_;
+  if (surface_ && surface_tension_ > 0.0) {
+    d.surface_work = surface_work_;
+    d.surface_energy =
+        surface_tension_ * measured_surface_area(store_, cells_, kernel_.smoothing_length());
+  }
   return d;
 }
 
 template <int Dim>
 std::size_t Simulation<Dim>::bytes() const {
-  return store_.bytes() + cells_.bytes() + permute_scratch_.bytes() +
+  return store_.bytes() + cells_.bytes() + detection_cells_.bytes() + permute_scratch_.bytes() +
          density_next_.capacity() * sizeof(double) +
          order_.capacity() * sizeof(std::size_t);
 }

@@ -110,12 +110,18 @@ class Simulation {
   void evaluate();
   void check_finite(const char* stage) const;
   double list_radius() const;
+  double detection_list_radius() const;
+  const CellList<Dim>& detection_cells() const { return wide_detection_ ? detection_cells_ : cells_; }
 
   SphParams params_;
   TimeStepLimits limits_;
   CubicSpline<Dim> kernel_;
   ParticleStore<Dim> store_;
-  CellList<Dim> cells_;
+  CellList<Dim> cells_;  // to the kernel support 2h: every pair loop
+  // A coverage radius r above h reaches 2r: those longer lists serve the detection alone, so the
+  // pair loops do not walk neighbours their kernel does not see (3D, r = 1.3 h: 2.2x the pairs).
+  bool wide_detection_ = false;
+  CellList<Dim> detection_cells_;
   PermutationScratch<Dim> permute_scratch_;
   DiagnosticsCalculator<Dim> diagnostics_;
   std::vector<double> density_next_;
@@ -132,6 +138,7 @@ class Simulation {
   PieceRotation piece_rotation_;  // momentum_correction = "per_piece_angular"
   bool correct_torque_ = false;
   double removed_net_force_ = 0.0;
+  double surface_work_ = 0.0;  // J (N m per m in 2D), Diagnostics::surface_work
   StageSeconds stage_seconds_;
   int smoothing_passes_ = 0;
   bool spread_force_ = false;
