@@ -112,7 +112,8 @@ void register_validate_paper(CLI::App& app, Commands& commands) {
   sub->add_option("--out", o->out, "Report folder")->capture_default_str();
   sub->add_flag("--quick", o->quick,
                 "3D oscillating drop at sigma = 2.5 only, no 12878-particle 2D drop, 3D cube "
-                "and collisions cut to a third of their end times");
+                "and collisions cut to a third of their end times (a complete full-length run "
+                "of one already in --keep-runs is used instead)");
   sub->add_option("--jobs,-j", o->jobs, "Runs at a time (default: the number of cores)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--only", o->only, "Only these groups (comma-separated)")
@@ -135,7 +136,8 @@ void register_validate_paper(CLI::App& app, Commands& commands) {
     plan_options.quick = o->quick;
     plan_options.only = o->only;
     const std::vector<std::string> groups = selected_paper_groups(plan_options);
-    const std::vector<PaperRunSpec> plan = plan_paper_validation(plan_options);
+    // Not const: a shortened run may be swapped for its complete full-length one below.
+    std::vector<PaperRunSpec> plan = plan_paper_validation(plan_options);
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int jobs = o->jobs > 0 ? o->jobs : cores;
     const fs::path runs_dir = o->runs;
@@ -150,6 +152,9 @@ void register_validate_paper(CLI::App& app, Commands& commands) {
       const fs::path dir = paper_run_dir(runs_dir, plan[i]);
       std::string why;
       if (!o->rerun && reusable_run(plan[i], dir, &why)) {
+        reused[i] = true;
+      } else if (!o->rerun && plan[i].shortened && reusable_run(full_length(plan[i]), dir)) {
+        plan[i] = full_length(plan[i]);  // a complete full-length run beats a shortened one
         reused[i] = true;
       } else {
         pending.push_back({i, dir});

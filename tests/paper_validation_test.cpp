@@ -143,6 +143,26 @@ TEST(PaperPlan, QuickModeDropsTheFinestDriveAndCutsThe3DRuns) {
   }
 }
 
+TEST(PaperPlan, FullLengthUndoesQuickModesCutAndNothingElse) {
+  PaperPlanOptions o;
+  o.cases_dir = kCases;
+  o.quick = true;
+  o.only = {"collisions_3d", "square_2d"};
+  for (const PaperRunSpec& s : plan_paper_validation(o)) {
+    const PaperRunSpec full = full_length(s);
+    const Case c = read_case_file(s.case_file);
+    EXPECT_FALSE(full.shortened) << s.name;
+    EXPECT_DOUBLE_EQ(full.end_time, c.time.end) << s.name;
+    EXPECT_EQ(full.overrides, std::vector<std::string>{"output.formats=[\"png\", \"csv\"]"})
+        << s.name;
+    if (!s.shortened) {
+      EXPECT_EQ(full.overrides, s.overrides) << s.name;  // a run that was not cut is left as is
+    } else {
+      EXPECT_GT(full.estimated_seconds(), 2.9 * s.estimated_seconds()) << s.name;
+    }
+  }
+}
+
 TEST(PaperPlan, OnlyRestrictsToTheNamedGroups) {
   PaperPlanOptions o;
   o.cases_dir = kCases;

@@ -1188,6 +1188,14 @@ fs::path paper_run_dir(const fs::path& runs_dir, const PaperRunSpec& spec) {
   return runs_dir / spec.name;
 }
 
+PaperRunSpec full_length(PaperRunSpec spec) {
+  if (!spec.shortened) return spec;
+  spec.shortened = false;
+  std::erase_if(spec.overrides, [](const std::string& o) { return o.starts_with("time.end="); });
+  fill_cost(spec);
+  return spec;
+}
+
 bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string* why) {
   const auto no = [&](std::string reason) {
     if (why != nullptr) *why = std::move(reason);

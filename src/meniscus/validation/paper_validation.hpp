@@ -5,7 +5,8 @@
 //   plan_paper_validation  which runs: case file, --set overrides, end time (from the Rayleigh
 //                          period for the oscillating drops), estimated cost;
 //   reusable_run           whether a run folder already holds a complete run of exactly that
-//                          case (then it is not run again);
+//                          case (then it is not run again; in quick mode a complete run of a
+//                          shortened case to its full end time is taken instead, full_length);
 //   collect_paper_run      the numbers of one finished (or failed) run folder: the frequency fit
 //                          and theory (analysis/run_analysis.hpp), shape, energy and speeds from
 //                          diagnostics.csv, particles flying off from the last frames/*.csv,
@@ -95,6 +96,10 @@ std::filesystem::path paper_run_dir(const std::filesystem::path& runs_dir,
 // aside). `why` (when given) says what did not match.
 bool reusable_run(const PaperRunSpec& spec, const std::filesystem::path& run_dir,
                   std::string* why = nullptr);
+
+// A run quick mode shortened, to its case file's own end time again (the time.end override
+// dropped): a complete run of that is reused in its place rather than cut short and redone.
+PaperRunSpec full_length(PaperRunSpec spec);
 
 // ---------------------------------------------------------------------------------------------
 // The numbers of a run.
