@@ -176,6 +176,23 @@ std::vector<KeySpec> build_schema() {
          return c.discretization.density_diffusion;
        }});
 
+  add({.path = "discretization.tensile_correction",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.0,
+       .lower = at_least(0),
+       .upper = at_most(1),
+       .description = "epsilon of Monaghan's (2000) artificial stress against the tensile "
+                      "instability: particles under negative pressure repel pairwise by "
+                      "epsilon |p| / rho^2 (W(r) / W(dx))^4 added to Eq 3's pressure term, so "
+                      "the fluid does not open voids where it is stretched (momentum.hpp); 0 is "
+                      "off (the paper's), 0.2 Monaghan's value",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.tensile_correction = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return c.discretization.tensile_correction;
+       }});
+
   add({.path = "discretization.shifting",
        .type = T::kFloat,
        .presence = P::kDefault,

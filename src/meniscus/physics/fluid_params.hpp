@@ -11,6 +11,8 @@ struct SphParams {
   bool continuity = false;       // density from the continuity equation instead of Eqs 1-2
   bool corrected_viscous_gradient = false;  // renormalised grad v in Eq 6
   double density_diffusion = 0.0;  // delta of the delta-SPH term (continuity only)
+  double tensile_correction = 0.0;  // epsilon of Monaghan's (2000) artificial stress (0: off)
+  double spacing = 2.5e-4;          // dx, where the artificial stress's f = W(r) / W(dx) is 1
 };
 
 }  // namespace meniscus

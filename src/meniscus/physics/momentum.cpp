@@ -1,12 +1,25 @@
 #include "meniscus/physics/momentum.hpp"
 
+#include <algorithm>
+#include <type_traits>
+
 namespace meniscus {
 namespace {
 
-template <int Dim, bool kViscous, bool kContinuity>
+// The momentum pass's constants besides the kernel.
+struct PassConstants {
+  double xsph_epsilon;
+  double diffusion;       // delta h c
+  double tensile;         // epsilon of the artificial stress
+  double inv_w_spacing;   // 1 / W(dx)
+};
+
+template <int Dim, bool kViscous, bool kContinuity, bool kTensile>
 void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                   const CubicSpline<Dim>& kernel, double epsilon, double diffusion) {
+                   const CubicSpline<Dim>& kernel, const PassConstants& k) {
   const std::size_t owned = store.owned;
+  const double epsilon = k.xsph_epsilon;
+  const double diffusion = k.diffusion;
   // delta h c Laplacian(rho), the Laplacian in Brookshaw's form 2 sum_j V_j (rho_i - rho_j)
   // (x_ij . grad W_ij) / r^2: only density differences enter, so a uniform density (the
   // Laplace pressure's) is left alone even where the kernel is cut by the surface.
@@ -16,6 +29,8 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
     const Vec<Dim> xi = store.position[i];
     const Vec<Dim> vi = store.velocity[i];
     const double p_term_i = store.pressure_term[i];
+    // Monaghan (2000): R_i = epsilon |p_i| / rho_i^2 under tension, 0 under compression.
+    [[maybe_unused]] const double tension_i = kTensile ? std::max(0.0, -p_term_i) : 0.0;
     Mat<Dim> tau_term_i;
     if constexpr (kViscous) tau_term_i = store.stress[i] * store.inv_density2[i];
     Vec<Dim> accel = Vec<Dim>::Zero();
@@ -29,7 +44,16 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
       const auto w = kernel.value_and_derivative_over_r(r);
       const Vec<Dim> grad_w = x_ij * w.derivative_over_r;
       const double m_j = store.mass[j];
-      accel -= (m_j * (p_term_i + store.pressure_term[j])) * grad_w;
+      if constexpr (kTensile) {
+        // Eq 3's pressure term plus the artificial stress (R_i + R_j) f^4, f = W(r) / W(dx):
+        // pairwise and symmetric, so momentum stays conserved.
+        const double f = w.value * k.inv_w_spacing;
+        const double f2 = f * f;
+        const double stress = k.tensile * (tension_i + std::max(0.0, -store.pressure_term[j]));
+        accel -= (m_j * (p_term_i + store.pressure_term[j] + stress * f2 * f2)) * grad_w;
+      } else {
+        accel -= (m_j * (p_term_i + store.pressure_term[j])) * grad_w;
+      }
       if constexpr (kViscous) {
         accel += m_j * ((tau_term_i + store.stress[j] * store.inv_density2[j]) * grad_w);
       }
@@ -48,20 +72,33 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
   }
 }
 
+// f(std::true_type) or f(std::false_type): a run-time switch turned into a template argument.
+template <typename F>
+void with_flag(bool flag, F&& f) {
+  if (flag) {
+    f(std::true_type{});
+  } else {
+    f(std::false_type{});
+  }
+}
+
 }  // namespace
 
 template <int Dim>
 void momentum_and_xsph(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                        const CubicSpline<Dim>& kernel, const SphParams& params) {
-  const double eps = params.xsph_epsilon;
-  const double diffusion = params.density_diffusion * params.smoothing_length * params.sound_speed;
-  if (params.viscosity > 0.0) {
-    params.continuity ? momentum_pass<Dim, true, true>(store, cells, kernel, eps, diffusion)
-                      : momentum_pass<Dim, true, false>(store, cells, kernel, eps, diffusion);
-  } else {
-    params.continuity ? momentum_pass<Dim, false, true>(store, cells, kernel, eps, diffusion)
-                      : momentum_pass<Dim, false, false>(store, cells, kernel, eps, diffusion);
-  }
+  const PassConstants k{params.xsph_epsilon,
+                       params.density_diffusion * params.smoothing_length * params.sound_speed,
+                       params.tensile_correction, 1.0 / kernel.value(params.spacing)};
+  // Each combination of switches is its own instantiation: they cost nothing in the pair loop.
+  with_flag(params.viscosity > 0.0, [&](auto viscous) {
+    with_flag(params.continuity, [&](auto continuity) {
+      with_flag(params.tensile_correction > 0.0, [&](auto tensile) {
+        momentum_pass<Dim, decltype(viscous)::value, decltype(continuity)::value,
+                      decltype(tensile)::value>(store, cells, kernel, k);
+      });
+    });
+  });
 }
 
 template void momentum_and_xsph<2>(ParticleStore<2>&, const CellList<2>&, const CubicSpline<2>&,

@@ -11,6 +11,11 @@
 // (0: off), with Brookshaw's Laplacian 2 sum_j V_j (rho_i - rho_j) (x_ij . grad W_ij) / r^2: it
 // damps the pressure noise the continuity density accumulates, and sum_i V_i (its rate) is
 // zero pair by pair.
+// With params.tensile_correction = epsilon > 0, Monaghan's (2000) artificial stress joins the
+// pressure term: p_i / rho_i^2 + p_j / rho_j^2 + (R_i + R_j) f_ij^4, R_i = epsilon |p_i| / rho_i^2
+// where p_i < 0 (else 0), f_ij = W(r_ij) / W(dx). Particles under tension then repel at short
+// range instead of clumping into pairs and opening voids (the tensile instability); the term is
+// pairwise and symmetric, so momentum is still conserved exactly.
 #include "meniscus/core/particles.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"
 #include "meniscus/neighbours/cell_list.hpp"

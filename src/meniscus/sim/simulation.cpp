@@ -37,6 +37,8 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
       dt_(limits_.dt()) {
   params_.continuity = c.discretization.density == "continuity";
   params_.density_diffusion = params_.continuity ? c.discretization.density_diffusion : 0.0;
+  params_.tensile_correction = c.discretization.tensile_correction;
+  params_.spacing = c.discretization.spacing;
   params_.corrected_viscous_gradient = c.discretization.viscous_gradient == "corrected";
   shifting_ = c.discretization.shifting;
   density_next_.resize(store_.size());
