@@ -64,10 +64,10 @@ TEST(EnergyBudget, NoSurfaceWorkWithoutSurfaceTension) {
 // The 3D head-on collision case at twice its spacing (2062 particles), to 3.5 ms: contact at
 // 1.3 ms, then the neck opens and the merged drop spreads into a disc. Merging releases surface
 // energy; the surface force may convert it to motion, not make more. With the paper's coverage
-// radius (r = h, --set surface.detection_radius=1) this run fails both bounds: the surface force
-// does 9.7e-5 J while 3.0e-5 J is released (packing holes inside the drops flagged as surface,
-// Eq 7 acting on them), and the kinetic energy reaches 1.01e-4 J. With the case file's r = 1.3 h:
-// 6.6e-5 J of work against 7.7e-5 J released.
+// radius (r = h, --set surface.detection_radius=1) this run fails all three bounds: the surface
+// force does 1.0e-4 J while only 7.8e-6 J is released (packing holes inside the drops flagged as
+// surface, Eq 7 acting on them), and the kinetic energy reaches 1.05e-4 J. With the case file's
+// r = 1.3 h: 6.8e-5 J of work against 7.8e-5 J released, kinetic energy 9.3e-5 J.
 TEST(EnergyBudget, SurfaceForceDoesNoMoreWorkThanTheMergerReleases3d) {
   const Case c = read_case_file(
       std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" / "collision_head_on_3d.toml",
