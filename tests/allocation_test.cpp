@@ -36,7 +36,8 @@ template <int Dim>
 void expect_no_allocation_in_steps() {
   Case c = testing::water_case(Dim);
   c.discretization.reorder_every = 5;  // reordering is part of the time loop too
-  c.surface.model = "zhang2010";       // and so are detection, Eq 2 and reconstruction
+  c.surface.model = "zhang2010";       // and so are detection, Eq 2 and reconstruction,
+  c.fluid.surface_tension = 2.5;       // Eq 7 with its momentum correction and energy budget
   // A drifting drop at rest density. Buffers grow (by a margin) only when the particles need
   // more cells or pairs than ever before, which a drop that keeps its size does not.
   auto store = testing::lattice_drop<Dim>(c.discretization.spacing, Dim == 2 ? 12.0 : 6.0, 1000.0, 0.0);

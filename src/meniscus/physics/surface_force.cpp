@@ -185,12 +185,12 @@ void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellL
 namespace {
 
 // sum_i term(i) over the owned particles, in fixed blocks added in order: the same total at
-// any thread count.
+// any thread count. `partial` holds the block sums (reused: no allocation once warmed up).
 template <typename Term>
-double ordered_sum(std::size_t owned, const Term& term) {
+double ordered_sum(std::size_t owned, std::vector<double>& partial, const Term& term) {
   constexpr std::size_t kBlock = 4096;
   const std::size_t blocks = (owned + kBlock - 1) / kBlock;
-  std::vector<double> partial(blocks, 0.0);
+  partial.assign(blocks, 0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
     double sum = 0.0;
@@ -206,16 +206,16 @@ double ordered_sum(std::size_t owned, const Term& term) {
 
 template <int Dim>
 double measured_surface_area(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                             double smoothing_length) {
+                             double smoothing_length, std::vector<double>& scratch) {
   const MeasuredPatch<Dim> patch_of(smoothing_length);
-  return ordered_sum(store.owned, [&](std::size_t i) {
+  return ordered_sum(store.owned, scratch, [&](std::size_t i) {
     return store.surface[i] ? patch_of(store, cells, i) : 0.0;
   });
 }
 
 template <int Dim>
-double surface_force_power(const ParticleStore<Dim>& store) {
-  return ordered_sum(store.owned, [&](std::size_t i) {
+double surface_force_power(const ParticleStore<Dim>& store, std::vector<double>& scratch) {
+  return ordered_sum(store.owned, scratch, [&](std::size_t i) {
     return store.volume[i] * store.body_force[i].dot(store.velocity[i]);
   });
 }
@@ -356,10 +356,12 @@ template void spread_surface_force<2>(ParticleStore<2>&, const CellList<2>&,
                                       const CubicSpline<2>&, std::vector<Vec<2>>&);
 template void spread_surface_force<3>(ParticleStore<3>&, const CellList<3>&,
                                       const CubicSpline<3>&, std::vector<Vec<3>>&);
-template double measured_surface_area<2>(const ParticleStore<2>&, const CellList<2>&, double);
-template double measured_surface_area<3>(const ParticleStore<3>&, const CellList<3>&, double);
-template double surface_force_power<2>(const ParticleStore<2>&);
-template double surface_force_power<3>(const ParticleStore<3>&);
+template double measured_surface_area<2>(const ParticleStore<2>&, const CellList<2>&, double,
+                                         std::vector<double>&);
+template double measured_surface_area<3>(const ParticleStore<3>&, const CellList<3>&, double,
+                                         std::vector<double>&);
+template double surface_force_power<2>(const ParticleStore<2>&, std::vector<double>&);
+template double surface_force_power<3>(const ParticleStore<3>&, std::vector<double>&);
 template void ConnectedPieces::label<2>(const CellList<2>&, std::size_t);
 template void ConnectedPieces::label<3>(const CellList<3>&, std::size_t);
 template double remove_net_surface_force<2>(ParticleStore<2>&, const ConnectedPieces&,

@@ -63,15 +63,16 @@ void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellL
 // The interface area sum_i s_i^(dim-1) over the surface particles, with the patch of
 // surface_tension_force_measured_patch (m^2 in 3D, m in 2D). Needs the normals of the last
 // reconstruction. sigma times it is the surface energy of the energy budget (diagnostics.csv).
+// `scratch` holds block sums (the total does not depend on the thread count).
 template <int Dim>
 double measured_surface_area(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                             double smoothing_length);
+                             double smoothing_length, std::vector<double>& scratch);
 
 // The power of the surface force, sum_i V_i f_i . v_i (W in 3D, W/m in 2D), with f_i in
 // store.body_force: integrated over a run it should match minus the change of sigma times the
 // area, and any surplus is energy the discrete force injects.
 template <int Dim>
-double surface_force_power(const ParticleStore<Dim>& store);
+double surface_force_power(const ParticleStore<Dim>& store, std::vector<double>& scratch);
 
 // The force spread over the kernel ([surface] force_spread = "kernel"), the "smoothed version"
 // the paper's conclusion calls for: Eq 7 on one layer is a discontinuity that the truncated

@@ -212,7 +212,7 @@ void Simulation<Dim>::step(double until) {
   }
   evaluate();
   // The mid-step force and velocity are the ones that advance the velocities over dt.
-  if (surface_ && surface_tension_ > 0.0) surface_work_ += dt * surface_force_power(store_);
+  if (surface_ && surface_tension_ > 0.0) surface_work_ += dt * surface_force_power(store_, energy_sums_);
   correct_full_step(store_, dt, params_.continuity);
   time_ += dt;
   ++steps_;
@@ -273,7 +273,8 @@ Diagnostics<Dim> Simulation<Dim>::diagnostics() {
   if (surface_ && surface_tension_ > 0.0) {
     d.surface_work = surface_work_;
     d.surface_energy =
-        surface_tension_ * measured_surface_area(store_, cells_, kernel_.smoothing_length());
+        surface_tension_ *
+        measured_surface_area(store_, cells_, kernel_.smoothing_length(), energy_sums_);
   }
   return d;
 }

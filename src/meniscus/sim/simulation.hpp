@@ -139,6 +139,7 @@ class Simulation {
   bool correct_torque_ = false;
   double removed_net_force_ = 0.0;
   double surface_work_ = 0.0;  // J (N m per m in 2D), Diagnostics::surface_work
+  std::vector<double> energy_sums_;  // block sums of the energy budget
   StageSeconds stage_seconds_;
   int smoothing_passes_ = 0;
   bool spread_force_ = false;

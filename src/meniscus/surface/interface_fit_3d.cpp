@@ -259,9 +259,10 @@ double reconstruction_radius(Reconstruction reconstruction, double h) {
 
 void InterfaceFitScratch::reserve(std::size_t neighbours) {
   if (local.size() < neighbours + 1) {
-    local.resize(neighbours + 1);
-    scaled.resize(neighbours + 1);
-    distance.resize(neighbours + 1);
+    const std::size_t n = neighbours + 1 + neighbours / 4;  // a quarter to spare, as above
+    local.resize(n);
+    scaled.resize(n);
+    distance.resize(n);
   }
 }
 

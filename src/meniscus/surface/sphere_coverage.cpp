@@ -78,11 +78,13 @@ CoverageCertificate CoverageCertificate::geodesic(int frequency) {
 
 void SphereCoverageScratch::reserve(std::size_t neighbours) {
   if (caps.size() < neighbours) {
-    caps.resize(neighbours);
-    certify.resize(neighbours);
-    kept.resize(neighbours);
-    order.resize(neighbours);
-    arcs.resize(2 * neighbours);
+    // A quarter to spare: a drop that compresses a little does not reallocate every step.
+    const std::size_t n = neighbours + neighbours / 4;
+    caps.resize(n);
+    certify.resize(n);
+    kept.resize(n);
+    order.resize(n);
+    arcs.resize(2 * n);
   }
 }
 
