@@ -153,10 +153,13 @@ void register_validate_paper(CLI::App& app, Commands& commands) {
       std::string why;
       if (!o->rerun && reusable_run(plan[i], dir, &why)) {
         reused[i] = true;
-      } else if (!o->rerun && plan[i].shortened && reusable_run(full_length(plan[i]), dir)) {
-        plan[i] = full_length(plan[i]);  // a complete full-length run beats a shortened one
-        reused[i] = true;
-      } else {
+      } else if (!o->rerun && plan[i].shortened) {
+        // A complete full-length run beats a shortened one.
+        PaperRunSpec full = full_length(plan[i]);
+        reused[i] = reusable_run(full, dir);
+        if (reused[i]) plan[i] = std::move(full);
+      }
+      if (!reused[i]) {
         pending.push_back({i, dir});
       }
     }

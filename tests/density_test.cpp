@@ -100,14 +100,10 @@ struct DiffusionDrop {
   ParticleStore<2> store = testing::lattice_drop<2>(kDx, 20.0, kRho0);
   CubicSpline<2> kernel{kDx};
   CellList<2> cells;
-  SphParams params;
+  SphParams params = testing::pair_loop_params(kDx, kRho0);
 
   DiffusionDrop() {
-    params.rest_density = kRho0;
     params.sound_speed = kC;
-    params.viscosity = 0.0;
-    params.xsph_epsilon = 0.0;
-    params.smoothing_length = kDx;
     params.continuity = true;
     params.density_diffusion = kDelta;
     cells.build(store.position, store.owned, kernel.support_radius());

@@ -14,17 +14,6 @@ namespace {
 
 constexpr double kDx = 1e-3, kRho0 = 1000.0;
 
-SphParams inviscid_params(double tensile) {
-  SphParams p;
-  p.rest_density = kRho0;
-  p.viscosity = 0.0;
-  p.xsph_epsilon = 0.0;
-  p.smoothing_length = kDx;
-  p.spacing = kDx;
-  p.tensile_correction = tensile;
-  return p;
-}
-
 // Accelerations of the particles in `store` at the pressures `pressure`, body forces zero.
 template <int Dim>
 std::vector<Vec<Dim>> accelerations(ParticleStore<Dim> store, const std::vector<double>& pressure,
@@ -39,7 +28,9 @@ std::vector<Vec<Dim>> accelerations(ParticleStore<Dim> store, const std::vector<
     store.pressure_term[i] = pressure[i] * store.inv_density2[i];
     store.body_force[i] = Vec<Dim>::Zero();
   }
-  momentum_and_xsph(store, cells, kernel, inviscid_params(tensile));
+  SphParams params = testing::pair_loop_params(kDx, kRho0);
+  params.tensile_correction = tensile;
+  momentum_and_xsph(store, cells, kernel, params);
   return store.acceleration;
 }
 

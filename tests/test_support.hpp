@@ -5,6 +5,7 @@
 
 #include "meniscus/case/case.hpp"
 #include "meniscus/core/particles.hpp"
+#include "meniscus/physics/fluid_params.hpp"
 
 namespace meniscus::testing {
 
@@ -20,6 +21,18 @@ inline Case water_case(int dimension, double dx = 2.5e-4) {
   c.time.end = 1.0;
   c.surface.model = "none";  // the engine alone; tests of the surface treatment switch it on
   return c;
+}
+
+// The right-hand side's constants for tests of the pair loop alone (momentum_and_xsph): rest
+// density rho0, h = dx, no viscosity, no XSPH; each test switches on what it examines.
+inline SphParams pair_loop_params(double dx, double rho0 = 1000.0) {
+  SphParams p;
+  p.rest_density = rho0;
+  p.viscosity = 0.0;
+  p.xsph_epsilon = 0.0;
+  p.smoothing_length = dx;
+  p.spacing = dx;
+  return p;
 }
 
 // A disc (2D) or ball (3D) of radius `radius_in_dx` spacings, lattice points at (k + 1/2) dx,

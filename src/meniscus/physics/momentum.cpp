@@ -18,12 +18,10 @@ template <int Dim, bool kViscous, bool kContinuity, bool kTensile>
 void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                    const CubicSpline<Dim>& kernel, const PassConstants& k) {
   const std::size_t owned = store.owned;
-  const double epsilon = k.xsph_epsilon;
-  const double diffusion = k.diffusion;
   // delta h c Laplacian(rho), the Laplacian in Brookshaw's form 2 sum_j V_j (rho_i - rho_j)
   // (x_ij . grad W_ij) / r^2: only density differences enter, so a uniform density (the
   // Laplace pressure's) is left alone even where the kernel is cut by the surface.
-  const double diffusion_scale = 2.0 * diffusion;
+  const double diffusion_scale = 2.0 * k.diffusion;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
     const Vec<Dim> xi = store.position[i];
@@ -68,7 +66,7 @@ void momentum_pass(ParticleStore<Dim>& store, const CellList<Dim>& cells,
       store.density_rate[i] = density_rate + diffusion_scale * density_laplacian;
     }
     store.acceleration[i] = accel + store.body_force[i] / store.density[i];
-    store.position_rate[i] = vi - epsilon * xsph;
+    store.position_rate[i] = vi - k.xsph_epsilon * xsph;
   }
 }
 

@@ -50,7 +50,6 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
                                    c.smoothing_length()});
     wide_detection_ = detection_list_radius() > list_radius() * (1.0 + 1e-12);
     surface_tension_ = c.fluid.surface_tension;
-    spacing_ = c.discretization.spacing;
     smoothing_passes_ = static_cast<int>(c.surface.smoothing);
     spread_force_ = c.surface.force_spread == "kernel";
     delta_ = c.surface.delta == "kernel"  ? SurfaceDelta::kKernel
@@ -161,7 +160,7 @@ void Simulation<Dim>::evaluate() {
                                              surface_tension_);
         break;
       case SurfaceDelta::kSpacing:
-        surface_tension_force(store_, surface_tension_, spacing_);  // Eq 7
+        surface_tension_force(store_, surface_tension_, params_.spacing);  // Eq 7
         break;
     }
     if (correct_momentum_) {

@@ -129,7 +129,6 @@ class Simulation {
   ShepardControl shepard_;
   std::optional<FreeSurface<Dim>> surface_;
   double surface_tension_ = 0.0;
-  double spacing_ = 0.0;
   bool correct_momentum_ = false;
   ConnectedPieces pieces_;
   bool pieces_stale_ = true;  // the lists changed since pieces_ was labelled
