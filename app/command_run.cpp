@@ -15,6 +15,7 @@ void register_run(CLI::App& app, Commands& commands) {
     std::string case_file;
     std::string out = "results";
     std::vector<std::string> overrides;
+    std::string resume;
     int threads = 0;
     bool quiet = false;
   };
@@ -25,20 +26,34 @@ void register_run(CLI::App& app, Commands& commands) {
   sub->add_option("--set", o->overrides, "Override a case key, KEY=VALUE (repeatable)");
   sub->add_option("--threads,-t", o->threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
   sub->add_flag("--quiet,-q", o->quiet, "No progress output");
+  sub->add_option("--resume", o->resume,
+                  "Continue the run in this output folder from its newest valid checkpoint "
+                  "(--set may change time.end, time.max_steps, time.dt_min, domain.* and output.* only)")
+      ->excludes(sub->get_option("case"))
+      ->excludes(sub->get_option("--out"));
   commands.entries.emplace_back(sub, [o]() {
-    const Case c = o->case_file.empty() ? default_case(o->overrides) : read_case_file(o->case_file, o->overrides);
     RunOptions options;
-    options.out_dir = o->out;
+    options.out_dir = o->resume.empty() ? o->out : o->resume;
     options.threads = o->threads;
     options.progress = o->quiet ? ProgressMode::kQuiet : ProgressMode::kAuto;
-    const RunResult result = run_case(c, options);
+    RunResult result;
+    if (o->resume.empty()) {
+      const Case c = o->case_file.empty() ? default_case(o->overrides) : read_case_file(o->case_file, o->overrides);
+      result = run_case(c, options);
+    } else {
+      result = resume_run(o->overrides, options);
+    }
     if (!result.completed) {
       std::fprintf(stderr, "meniscus: run stopped: %s\n", result.error.c_str());
-      return kExitNumerical;
+      if (!result.checkpoint.empty()) {
+        std::fprintf(stderr, "meniscus: checkpoint %s; continue with: meniscus run --resume %s\n",
+                     result.checkpoint.c_str(), options.out_dir.c_str());
+      }
+      return result.stop_signal != 0 ? kExitInterrupted : kExitNumerical;
     }
     if (!o->quiet) {
       std::fprintf(stderr, "%s", fmt::format("{} particles, {} steps in {:.2f} s; results in {}\n", result.particles,
-                                             result.steps, result.wall_seconds, o->out).c_str());
+                                             result.steps, result.wall_seconds, options.out_dir.string()).c_str());
     }
     return kExitOk;
   });

@@ -10,6 +10,8 @@
 #include "meniscus/case/case.hpp"
 #include "meniscus/core/version.hpp"
 #include "meniscus/io/atomic_file.hpp"
+#include "meniscus/io/checkpoint.hpp"
+#include "meniscus/sim/simulation.hpp"
 
 int main(int argc, char** argv) {
   using namespace meniscus;
@@ -28,6 +30,12 @@ int main(int argc, char** argv) {
   } catch (const CaseError& e) {
     std::fprintf(stderr, "meniscus: error: %s\n", e.what());
     return kExitBadCase;
+  } catch (const CheckpointError& e) {
+    std::fprintf(stderr, "meniscus: cannot resume: %s\n", e.what());
+    return kExitBadCheckpoint;
+  } catch (const NumericalError& e) {
+    std::fprintf(stderr, "meniscus: run stopped: %s\n", e.what());
+    return kExitNumerical;
   } catch (const IoError& e) {
     std::fprintf(stderr, "meniscus: I/O error: %s\n", e.what());
     return kExitIo;

@@ -26,5 +26,7 @@ if(MENISCUS_NATIVE)
   target_compile_options(meniscus_lib PUBLIC -march=native)
 endif()
 target_compile_definitions(meniscus_lib PUBLIC $<$<CONFIG:Release>:EIGEN_NO_DEBUG>)
+# zlib: the checksum of checkpoint files (io/checkpoint.hpp).
+find_package(ZLIB REQUIRED)
 target_link_libraries(meniscus_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus PkgConfig::CAIRO)
+  PRIVATE tomlplusplus::tomlplusplus PkgConfig::CAIRO ZLIB::ZLIB)

@@ -14,4 +14,11 @@ bool Case::wants(const std::string& format) const {
   return std::find(output.formats.begin(), output.formats.end(), format) != output.formats.end();
 }
 
+bool DomainParams::has_box() const {
+  const auto nonzero = [](const std::vector<double>& v) {
+    return std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; });
+  };
+  return nonzero(box_min) || nonzero(box_max);
+}
+
 }  // namespace meniscus

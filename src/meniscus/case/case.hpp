@@ -72,6 +72,11 @@ struct TimeParams {
   double viscous = 0.25;               // dt <= viscous h^2 / nu
   double surface_tension_limit = 0.25; // dt <= coef sqrt(rho h^3 / (2 pi sigma))
   long max_steps = 0;                  // 0: unlimited
+  // fixed: the three limits above, once (the paper's); adaptive: also the two limits of the
+  // flow, dt <= cfl h / (c + max |v|) and dt <= force sqrt(h / max |a|), at every step.
+  std::string step_control = "fixed";
+  double force = 0.25;                 // coefficient of the acceleration limit (adaptive)
+  double dt_min = 0.0;                 // s: a step below it stops the run (0: no floor)
 
   friend bool operator==(const TimeParams&, const TimeParams&) = default;
 };
@@ -91,10 +96,20 @@ struct BodySpec {
   friend bool operator==(const BodySpec&, const BodySpec&) = default;
 };
 
+// The box the particles must stay in (numerical-fault guard); both corners zero: no box.
+struct DomainParams {
+  std::vector<double> box_min;  // dimension components, m
+  std::vector<double> box_max;
+  bool has_box() const;
+  friend bool operator==(const DomainParams&, const DomainParams&) = default;
+};
+
 struct OutputParams {
   double every = 1.0e-4;                  // simulated seconds between frames
   std::vector<std::string> formats = {"vtu", "png"};  // vtu, png, csv
   int diagnostics_every = 1;              // steps between diagnostics.csv rows
+  double checkpoint_every = 0.0;          // simulated seconds between checkpoints (0: none)
+  int checkpoint_keep = 3;                // checkpoints kept, newest first
 
   friend bool operator==(const OutputParams&, const OutputParams&) = default;
 };
@@ -109,6 +124,7 @@ struct Case {
   TimeParams time;
   RelaxParams relax;
   std::vector<BodySpec> bodies;
+  DomainParams domain;
   OutputParams output;
 
   double smoothing_length() const { return discretization.spacing * discretization.smoothing_ratio; }

@@ -403,6 +403,35 @@ std::vector<KeySpec> build_schema() {
        .get = [](const Case& c, std::size_t) -> KeyValue {
          return static_cast<std::int64_t>(c.time.max_steps);
        }});
+  add({.path = "time.step_control",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("fixed"),
+       .choices = {"fixed", "adaptive"},
+       .description =
+           "fixed: dt from the three limits above, once (the paper's); adaptive: also dt <= cfl h "
+           "/ (c + max |v|) and dt <= force sqrt(h / max |a|), recomputed every step",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.time.step_control = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.time.step_control; }});
+  add({.path = "time.force",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.25,
+       .lower = above(0),
+       .upper = at_most(1),
+       .description = "acceleration limit of step_control = adaptive: dt <= force sqrt(h / max |a|)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.time.force = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.time.force; }});
+  add({.path = "time.dt_min",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.0,
+       .lower = at_least(0),
+       .unit = "s",
+       .description = "floor of the time step: a step below it stops the run as a numerical "
+                      "failure (0: no floor)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.time.dt_min = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.time.dt_min; }});
 
   // ---- [[body]]: shape first, it decides which keys below apply.
   add({.path = "body.shape",
@@ -503,6 +532,25 @@ std::vector<KeySpec> build_schema() {
                  const KeyValue& v) { c.bodies[b].initial_pressure = as_string(v); },
        .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].initial_pressure; }});
 
+  // ---- [domain]
+  add({.path = "domain.box_min",
+       .type = T::kFloatVector,
+       .presence = P::kDefault,
+       .default_value = std::vector<double>{},
+       .unit = "m",
+       .description = "lower corner of the box the particles must stay in: a particle leaving "
+                      "it stops the run as a numerical failure (with box_max; both zero: no box)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.domain.box_min = as_floats(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.domain.box_min; }});
+  add({.path = "domain.box_max",
+       .type = T::kFloatVector,
+       .presence = P::kDefault,
+       .default_value = std::vector<double>{},
+       .unit = "m",
+       .description = "upper corner of that box (with box_min; both zero: no box)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.domain.box_max = as_floats(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.domain.box_max; }});
+
   // ---- [output]
   add({.path = "output.every",
        .type = T::kFloat,
@@ -534,6 +582,31 @@ std::vector<KeySpec> build_schema() {
            },
        .get = [](const Case& c, std::size_t) -> KeyValue {
          return static_cast<std::int64_t>(c.output.diagnostics_every);
+       }});
+  add({.path = "output.checkpoint_every",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.0,
+       .lower = at_least(0),
+       .unit = "s",
+       .description = "simulated time between checkpoints in DIR/checkpoints, from which `meniscus "
+                      "run --resume DIR` continues (0: none; a signal or a numerical failure "
+                      "still writes one)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.output.checkpoint_every = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.output.checkpoint_every; }});
+  add({.path = "output.checkpoint_keep",
+       .type = T::kInteger,
+       .presence = P::kDefault,
+       .default_value = std::int64_t{3},
+       .lower = at_least(1),
+       .upper = at_most(1000),
+       .description = "checkpoints kept; older ones are deleted once a newer one is on disk",
+       .set =
+           [](Case& c, std::size_t, const KeyValue& v) {
+             c.output.checkpoint_keep = static_cast<int>(as_integer(v));
+           },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return static_cast<std::int64_t>(c.output.checkpoint_keep);
        }});
   return s;
 }
@@ -603,7 +676,7 @@ const KeySpec* find_key_spec(std::string_view path) {
 
 const std::vector<std::string>& case_tables() {
   static const std::vector<std::string> tables = {"fluid", "discretization", "surface", "relax", "time",
-                                                  "body", "output"};
+                                                  "body", "domain", "output"};
   return tables;
 }
 

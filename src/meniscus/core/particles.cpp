@@ -22,38 +22,30 @@ std::size_t field_bytes(const std::vector<T>& field) {
 template <int Dim>
 void ParticleStore<Dim>::permute(const std::vector<std::size_t>& order,
                                  PermutationScratch<Dim>& s) {
-  apply_order(position, order, s.vectors);
-  apply_order(velocity, order, s.vectors);
-  apply_order(mass, order, s.scalars);
-  apply_order(density, order, s.scalars);
-  apply_order(position0, order, s.vectors);
-  apply_order(velocity0, order, s.vectors);
-  apply_order(density0, order, s.scalars);
-  apply_order(pressure, order, s.scalars);
-  apply_order(volume, order, s.scalars);
-  apply_order(pressure_term, order, s.scalars);
-  apply_order(inv_density2, order, s.scalars);
-  apply_order(acceleration, order, s.vectors);
-  apply_order(position_rate, order, s.vectors);
-  apply_order(density_rate, order, s.scalars);
-  apply_order(body_force, order, s.vectors);
-  apply_order(stress, order, s.matrices);
-  apply_order(surface, order, s.flags);
-  apply_order(normal, order, s.vectors);
-  apply_order(curvature, order, s.scalars);
-  apply_order(id, order, s.ids);
-  apply_order(body, order, s.labels);
+  for_each_field([&](const char*, auto& field) {
+    using T = typename std::decay_t<decltype(field)>::value_type;
+    if constexpr (std::is_same_v<T, Vec<Dim>>) {
+      apply_order(field, order, s.vectors);
+    } else if constexpr (std::is_same_v<T, Mat<Dim>>) {
+      apply_order(field, order, s.matrices);
+    } else if constexpr (std::is_same_v<T, double>) {
+      apply_order(field, order, s.scalars);
+    } else if constexpr (std::is_same_v<T, std::uint8_t>) {
+      apply_order(field, order, s.flags);
+    } else if constexpr (std::is_same_v<T, std::int64_t>) {
+      apply_order(field, order, s.ids);
+    } else {
+      static_assert(std::is_same_v<T, std::int32_t>, "a field type without permutation scratch");
+      apply_order(field, order, s.labels);
+    }
+  });
 }
 
 template <int Dim>
 std::size_t ParticleStore<Dim>::bytes() const {
-  return field_bytes(position) + field_bytes(velocity) + field_bytes(mass) +
-         field_bytes(density) + field_bytes(position0) + field_bytes(velocity0) +
-         field_bytes(density0) + field_bytes(density_rate) +
-         field_bytes(pressure) + field_bytes(volume) + field_bytes(pressure_term) +
-         field_bytes(inv_density2) + field_bytes(acceleration) + field_bytes(position_rate) +
-         field_bytes(body_force) + field_bytes(stress) + field_bytes(surface) +
-         field_bytes(normal) + field_bytes(curvature) + field_bytes(id) + field_bytes(body);
+  std::size_t total = 0;
+  for_each_field([&total](const char*, const auto& field) { total += field_bytes(field); });
+  return total;
 }
 
 template struct ParticleStore<2>;

@@ -7,6 +7,7 @@
 // change to the physics.
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "meniscus/core/vector.hpp"
@@ -71,29 +72,28 @@ struct ParticleStore {
   std::size_t size() const { return position.size(); }
   std::size_t ghosts() const { return size() - owned; }
 
-  // Resizes every field; new particles get zeroed derived fields.
+  // Calls f(name, field) for every per-particle array, in one fixed order: the one list that
+  // resizing, reordering, memory reports and checkpoints walk, so a field added here is carried
+  // by all of them (and by a halo exchange later).
+  template <class F>
+  void for_each_field(F&& f) {
+    for_each_field_of(*this, f);
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    for_each_field_of(*this, f);
+  }
+
+  // Resizes every field; new particles get zeroed fields.
   void resize(std::size_t n) {
-    position.resize(n, V::Zero());
-    velocity.resize(n, V::Zero());
-    mass.resize(n, 0.0);
-    density.resize(n, 0.0);
-    position0.resize(n, V::Zero());
-    velocity0.resize(n, V::Zero());
-    density0.resize(n, 0.0);
-    pressure.resize(n, 0.0);
-    volume.resize(n, 0.0);
-    pressure_term.resize(n, 0.0);
-    inv_density2.resize(n, 0.0);
-    acceleration.resize(n, V::Zero());
-    position_rate.resize(n, V::Zero());
-    density_rate.resize(n, 0.0);
-    body_force.resize(n, V::Zero());
-    stress.resize(n, Mat<Dim>::Zero());
-    surface.resize(n, 0);
-    normal.resize(n, V::Zero());
-    curvature.resize(n, 0.0);
-    id.resize(n, 0);
-    body.resize(n, 0);
+    for_each_field([n](const char*, auto& field) {
+      using T = typename std::decay_t<decltype(field)>::value_type;
+      if constexpr (std::is_arithmetic_v<T>) {
+        field.resize(n, T{0});
+      } else {
+        field.resize(n, T::Zero());
+      }
+    });
   }
 
   // Appends one owned particle (ghosts must not exist yet).
@@ -114,6 +114,32 @@ struct ParticleStore {
 
   // Bytes held by the particle arrays (for memory reports).
   std::size_t bytes() const;
+
+ private:
+  template <class Self, class F>
+  static void for_each_field_of(Self& s, F& f) {
+    f("position", s.position);
+    f("velocity", s.velocity);
+    f("mass", s.mass);
+    f("density", s.density);
+    f("position0", s.position0);
+    f("velocity0", s.velocity0);
+    f("density0", s.density0);
+    f("pressure", s.pressure);
+    f("volume", s.volume);
+    f("pressure_term", s.pressure_term);
+    f("inv_density2", s.inv_density2);
+    f("acceleration", s.acceleration);
+    f("position_rate", s.position_rate);
+    f("density_rate", s.density_rate);
+    f("body_force", s.body_force);
+    f("stress", s.stress);
+    f("surface", s.surface);
+    f("normal", s.normal);
+    f("curvature", s.curvature);
+    f("id", s.id);
+    f("body", s.body);
+  }
 };
 
 }  // namespace meniscus

@@ -9,13 +9,25 @@
 
 namespace meniscus {
 
-double TimeStepLimits::dt() const { return std::min({cfl, viscous, surface_tension}); }
+double TimeStepLimits::dt() const {
+  return std::min({cfl, viscous, surface_tension, speed, acceleration});
+}
 
 const char* TimeStepLimits::binding() const {
   const double d = dt();
   if (d == cfl) return "cfl";
   if (d == viscous) return "viscous";
-  return "surface_tension";
+  if (d == surface_tension) return "surface_tension";
+  if (d == speed) return "speed";
+  return "acceleration";
+}
+
+void set_flow_limits(TimeStepLimits& limits, const Case& c, double max_speed,
+                     double max_acceleration) {
+  const double h = c.smoothing_length();
+  limits.speed = c.time.cfl * h / (c.fluid.sound_speed + max_speed);
+  limits.acceleration = max_acceleration > 0.0 ? c.time.force * std::sqrt(h / max_acceleration)
+                                               : TimeStepLimits::kNoLimit;
 }
 
 TimeStepLimits time_step_limits(const Case& c) {

@@ -4,16 +4,26 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <array>
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <optional>
 
 #include "meniscus/case/case_reader.hpp"
+#include "meniscus/core/version.hpp"
 #include "meniscus/io/atomic_file.hpp"
+#include "meniscus/io/checkpoint_series.hpp"
 #include "meniscus/io/csv_frame_writer.hpp"
 #include "meniscus/io/png_writer.hpp"
 #include "meniscus/io/process_stats.hpp"
 #include "meniscus/io/pvd_writer.hpp"
+#include "meniscus/io/store_checkpoint.hpp"
 #include "meniscus/io/summary_json.hpp"
 #include "meniscus/io/vtu_writer.hpp"
 #include "meniscus/setup/fill.hpp"
@@ -30,9 +40,10 @@ using Clock = std::chrono::steady_clock;
 // never mix.
 void clear_previous_outputs(const fs::path& dir, const std::string& name) {
   std::error_code ec;
-  for (const char* sub : {"frames", "snapshots"}) fs::remove_all(dir / sub, ec);
+  for (const char* sub : {"frames", "snapshots", "checkpoints"}) fs::remove_all(dir / sub, ec);
   for (const std::string& file : {std::string("diagnostics.csv"), std::string("summary.json"),
-                                 std::string("case.toml"), name + ".pvd"}) {
+                                 std::string("case.toml"), std::string("last_good_state.vtu"),
+                                 name + ".pvd"}) {
     fs::remove(dir / file, ec);
   }
 }
@@ -121,6 +132,343 @@ nlohmann::json fill_json(const Case& c, const FillReport& fill) {
   return bodies;
 }
 
+// The first SIGINT / SIGTERM asks the loop to stop after the current step; a second one ends
+// the process at once. Every file under a final name is written whole (atomic_file.hpp), so
+// that exit leaves at most a temporary file behind.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int signal) {
+  if (g_stop_signal != 0) _exit(128 + signal);
+  g_stop_signal = signal;
+}
+
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  int received() const { return g_stop_signal; }
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+nlohmann::json relax_json(const RelaxReport& relax) {
+  return {{"ran", relax.ran},
+          {"steps", relax.steps},
+          {"simulated_time", relax.simulated_time},
+          {"initial_max_speed", relax.initial_max_speed},
+          {"final_max_speed", relax.final_max_speed},
+          {"min_density", relax.min_density},
+          {"max_density", relax.max_density}};
+}
+
+// The step number a diagnostics.csv row starts with, or -1 if the line is not a whole row.
+long row_step(std::string_view line) {
+  long step = -1;
+  const auto comma = line.find(',');
+  if (comma == std::string_view::npos) return -1;
+  const auto [ptr, ec] = std::from_chars(line.data(), line.data() + comma, step);
+  return ec == std::errc() && ptr == line.data() + comma ? step : -1;
+}
+
+// Keeps the header and the whole rows of steps <= `step` (a resumed run writes the later ones
+// again), rewritten atomically.
+void keep_diagnostics_up_to(const fs::path& file, long step) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw IoError(file, std::strerror(errno), "read");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string kept;
+  std::size_t at = 0;
+  bool header = true;
+  while (at < text.size()) {
+    const std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) break;  // a row cut short: dropped
+    const std::string_view line(text.data() + at, end - at);
+    const long s = row_step(line);
+    if (header || (s >= 0 && s <= step)) kept.append(line).push_back('\n');
+    header = false;
+    at = end + 1;
+  }
+  write_file_atomically(file, kept);
+}
+
+// Everything the loop writes, and the state of its output schedule.
+template <int Dim>
+class RunDriver {
+ public:
+  RunDriver(const Case& c, const RunOptions& options, Simulation<Dim>& sim, nlohmann::json fill,
+            nlohmann::json relax)
+      : c_(c),
+        options_(options),
+        dir_(options.out_dir),
+        sim_(sim),
+        pvd_(dir_ / (c.name + ".pvd")),
+        checkpoints_(dir_ / "checkpoints", c.output.checkpoint_keep),
+        fill_(std::move(fill)),
+        relax_(std::move(relax)),
+        want_vtu_(c.wants("vtu")),
+        want_csv_(c.wants("csv")),
+        want_png_(c.wants("png")) {
+    if (want_vtu_ || want_csv_) make_directory(dir_ / "frames");
+    if (want_png_) make_directory(dir_ / "snapshots");
+  }
+
+  // A new run: header, the first row and frame.
+  void start() {
+    style_ = png_style_for(sim_.particles(), c_.discretization.spacing, 0.35);
+    style_.title = c_.name;
+    first_ = sim_.diagnostics();
+    diagnostics_.emplace(dir_ / "diagnostics.csv");
+    diagnostics_->append(diagnostics_csv_header<Dim>() + "\n");
+    write_diagnostics();
+    write_frame();
+    next_frame_ = c_.output.every;
+    next_checkpoint_ = c_.output.checkpoint_every;
+  }
+
+  // A resumed run: the schedule and the frame series from the checkpoint; the rows and frames
+  // written after it are dropped, to be written again.
+  void resume(const nlohmann::json& h) {
+    const auto& run = h.at("run");
+    frame_ = run.at("frame").get<long>();
+    next_frame_ = run.at("next_frame").get<double>();
+    next_checkpoint_ = run.at("next_checkpoint").get<double>();
+    // A longer checkpoint interval given on --resume starts from now.
+    if (c_.output.checkpoint_every > 0.0 && !(next_checkpoint_ > sim_.time())) {
+      next_checkpoint_ = sim_.time() + c_.output.checkpoint_every;
+    }
+    const auto& first = run.at("first");
+    first_.mass = first.at("mass").get<double>();
+    first_.volume = first.at("volume").get<double>();
+    const auto momentum = first.at("momentum").get<std::vector<double>>();
+    for (int d = 0; d < Dim && d < static_cast<int>(momentum.size()); ++d) first_.momentum[d] = momentum[d];
+    const auto& style = run.at("png_view");
+    style_ = png_style_for(sim_.particles(), c_.discretization.spacing, 0.35);
+    style_.title = c_.name;
+    apply_view(style, style_);
+    for (const auto& entry : run.at("pvd")) {
+      pvd_.add(entry.at(0).get<double>(), entry.at(1).get<std::string>());
+    }
+    if (want_vtu_) pvd_.write();
+    remove_frames_from(frame_);
+    keep_diagnostics_up_to(dir_ / "diagnostics.csv", sim_.steps());
+    diagnostics_.emplace(dir_ / "diagnostics.csv");
+  }
+
+  // Advances to the end time (or max_steps), writing rows, frames and checkpoints on schedule.
+  // Returns how it ended.
+  RunResult loop() {
+    RunResult result;
+    result.particles = sim_.particles().owned;
+    StopSignals signals;
+    Progress progress(options_.progress, c_.time.end);
+    const double end = c_.time.end;
+    const long first_step = sim_.steps();
+    const auto wall_start = Clock::now();
+    try {
+      while (sim_.time() < end * (1.0 - 1e-12) &&
+             (c_.time.max_steps == 0 || sim_.steps() < c_.time.max_steps)) {
+        sim_.step(std::min(next_frame_, end));
+        const bool frame_due = sim_.time() >= next_frame_ * (1.0 - 1e-12);
+        const bool last = sim_.time() >= end * (1.0 - 1e-12);
+        if (sim_.steps() % c_.output.diagnostics_every == 0 || last) write_diagnostics();
+        if (frame_due || last) {
+          write_frame();
+          while (next_frame_ <= sim_.time() * (1.0 + 1e-12)) next_frame_ += c_.output.every;
+        }
+        if (c_.output.checkpoint_every > 0.0 && sim_.time() >= next_checkpoint_ * (1.0 - 1e-12)) {
+          write_checkpoint("periodic");
+          while (next_checkpoint_ <= sim_.time() * (1.0 + 1e-12)) next_checkpoint_ += c_.output.checkpoint_every;
+        }
+        progress.update(sim_.time(), sim_.steps());
+        if (signals.received() != 0) {
+          result.stop_signal = signals.received();
+          break;
+        }
+      }
+      if (result.stop_signal != 0) {
+        result.error = fmt::format("stopped by signal {} ({}) at step {}, time {:.9g} s",
+                                   result.stop_signal, strsignal(result.stop_signal), sim_.steps(),
+                                   sim_.time());
+        result.checkpoint = write_checkpoint("signal");
+      } else {
+        result.completed = true;
+        const bool short_of_end = sim_.time() < end * (1.0 - 1e-12);
+        // A run cut by max_steps can be continued; a finished one can be extended (time.end).
+        if (short_of_end || c_.output.checkpoint_every > 0.0) result.checkpoint = write_checkpoint("end");
+      }
+    } catch (const NumericalError& e) {
+      // The simulation is back at the start of the failed step: the last good state.
+      result.error = e.what();
+      write_last_good_state();
+      result.checkpoint = write_checkpoint("failure");
+    }
+    progress.update(sim_.time(), sim_.steps(), true);
+    progress.finish();
+    diagnostics_->close();
+    result.steps = sim_.steps();
+    result.steps_this_run = sim_.steps() - first_step;
+    result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    return result;
+  }
+
+  void write_summary(const RunResult& result, double wall_seconds) {
+    auto last = sim_.diagnostics();
+    RunSummary summary;
+    summary.case_name = c_.name;
+    summary.source = c_.source;
+    summary.dimension = Dim;
+    summary.particles = result.particles;
+    summary.steps = result.steps;
+    summary.simulated_time = sim_.time();
+    summary.wall_seconds = wall_seconds;
+    summary.particle_steps_per_second =
+        wall_seconds > 0 ? static_cast<double>(result.particles) * result.steps_this_run / wall_seconds : 0.0;
+    summary.threads = omp_get_max_threads();
+    summary.peak_rss_bytes = peak_rss_bytes();
+    summary.mass_drift = (last.mass - first_.mass) / first_.mass;
+    summary.volume_drift = (last.volume - first_.volume) / first_.volume;
+    summary.extra["status"] = result.completed ? "complete" : result.stop_signal != 0 ? "interrupted" : "failed";
+    if (!result.completed) summary.extra["error"] = result.error;
+    if (!result.checkpoint.empty()) summary.extra["checkpoint"] = fs::relative(result.checkpoint, dir_).string();
+    if (resumed_from_ >= 0) summary.extra["resumed_from_step"] = resumed_from_;
+    summary.extra["dt"] = sim_.dt();
+    summary.extra["dt_limit"] = sim_.limits().binding();
+    summary.extra["frames"] = frame_;
+    summary.extra["engine_bytes_per_particle"] =
+        static_cast<double>(sim_.bytes()) / static_cast<double>(result.particles);
+    summary.extra["momentum_drift"] = (last.momentum - first_.momentum).norm();
+    summary.extra["initial_state"] = fill_;
+    const StageSeconds& st = sim_.stage_seconds();
+    summary.extra["stage_seconds"] = {{"neighbours", st.neighbours},
+                                      {"detection", st.detection},
+                                      {"density", st.density},
+                                      {"reconstruction", st.reconstruction},
+                                      {"forces", st.forces},
+                                      {"integration", st.integration}};
+    summary.extra["relaxation"] = relax_;
+    write_summary_json(dir_ / "summary.json", summary);
+  }
+
+  void set_resumed_from(long step) { resumed_from_ = step; }
+
+ private:
+  void write_diagnostics() { diagnostics_->append(diagnostics_csv_row<Dim>(sim_.diagnostics())); }
+
+  void write_frame() {
+    const std::string number = fmt::format("{:06d}", frame_);
+    const FrameInfo info{sim_.time(), sim_.steps(), c_.name};
+    if (want_vtu_) {
+      write_vtu(dir_ / "frames" / (number + ".vtu"), sim_.particles(), info);
+      pvd_.add(sim_.time(), "frames/" + number + ".vtu");
+      pvd_.write();
+    }
+    if (want_csv_) write_csv_frame(dir_ / "frames" / (number + ".csv"), sim_.particles());
+    if (want_png_) {
+      PngStyle s = style_;
+      s.time = sim_.time();
+      s.speed_max = std::max(sim_.diagnostics().max_speed, 1e-6);
+      write_png(dir_ / "snapshots" / (number + ".png"), sim_.particles(), s);
+    }
+    ++frame_;
+  }
+
+  // The state a numerical failure rolled back to, beside the series (not in it: its time may
+  // repeat the last frame's).
+  void write_last_good_state() {
+    const FrameInfo info{sim_.time(), sim_.steps(), c_.name + " (last good state)"};
+    write_vtu(dir_ / "last_good_state.vtu", sim_.particles(), info);
+  }
+
+  // Frames numbered `from` and up, left by the run a resume continues.
+  void remove_frames_from(long from) {
+    std::error_code ec;
+    for (const char* sub : {"frames", "snapshots"}) {
+      for (fs::directory_iterator it(dir_ / sub, ec), e; !ec && it != e; it.increment(ec)) {
+        const std::string stem = it->path().stem().string();
+        long n = -1;
+        const auto [ptr, err] = std::from_chars(stem.data(), stem.data() + stem.size(), n);
+        if (err == std::errc() && ptr == stem.data() + stem.size() && n >= from) fs::remove(it->path(), ec);
+      }
+    }
+    fs::remove(dir_ / "last_good_state.vtu", ec);
+  }
+
+  fs::path write_checkpoint(const char* reason) {
+    Checkpoint cp;
+    nlohmann::json& h = cp.header;
+    h["meniscus_version"] = kVersion;
+    h["git_revision"] = kGitRevision;
+    h["reason"] = reason;
+    h["dimension"] = Dim;
+    h["case_toml"] = resolved_case_toml(c_);
+    h["case_source"] = c_.source;
+    const SimulationState st = sim_.state();
+    h["simulation"] = {{"time", st.time},
+                       {"steps", st.steps},
+                       {"dt", st.dt},
+                       {"surface_work", st.surface_work},
+                       {"skin_rebuilds", st.skin_rebuilds}};
+    nlohmann::json pvd = nlohmann::json::array();
+    for (const PvdEntry& e : pvd_.entries()) pvd.push_back({e.time, e.file});
+    h["run"] = {{"frame", frame_},
+                {"next_frame", next_frame_},
+                {"next_checkpoint", next_checkpoint_},
+                {"first",
+                 {{"mass", first_.mass},
+                  {"volume", first_.volume},
+                  {"momentum", std::vector<double>(first_.momentum.data(), first_.momentum.data() + Dim)}}},
+                {"png_view", view_json(style_)},
+                {"pvd", pvd},
+                {"initial_state", fill_},
+                {"relaxation", relax_}};
+    add_store_fields(sim_.particles(), cp);
+    return checkpoints_.write(cp, st.steps);
+  }
+
+  // The picture's view is fixed by the initial shape: a resumed run keeps it.
+  static nlohmann::json view_json(const PngStyle& s) {
+    return {{"min", {s.view_min.x(), s.view_min.y()}},
+            {"max", {s.view_max.x(), s.view_max.y()}},
+            {"slice_z", s.slice_z}};
+  }
+  static void apply_view(const nlohmann::json& j, PngStyle& s) {
+    const auto lo = j.at("min").get<std::array<double, 2>>(), hi = j.at("max").get<std::array<double, 2>>();
+    s.view_min = {lo[0], lo[1]};
+    s.view_max = {hi[0], hi[1]};
+    s.slice_z = j.at("slice_z").get<double>();
+  }
+
+  const Case& c_;
+  const RunOptions& options_;
+  fs::path dir_;
+  Simulation<Dim>& sim_;
+  std::optional<AppendFile> diagnostics_;
+  PvdSeries pvd_;
+  CheckpointSeries checkpoints_;
+  nlohmann::json fill_, relax_;
+  PngStyle style_;
+  bool want_vtu_, want_csv_, want_png_;
+  Diagnostics<Dim> first_;
+  long frame_ = 0;
+  double next_frame_ = 0.0;
+  double next_checkpoint_ = 0.0;
+  long resumed_from_ = -1;
+};
+
 template <int Dim>
 RunResult run(const Case& c, const RunOptions& options) {
   const auto wall_start = Clock::now();
@@ -131,108 +479,52 @@ RunResult run(const Case& c, const RunOptions& options) {
   const fs::path& dir = options.out_dir;
   make_directory(dir);
   clear_previous_outputs(dir, c.name);
-  const bool want_vtu = c.wants("vtu"), want_csv = c.wants("csv"), want_png = c.wants("png");
-  if (want_vtu || want_csv) make_directory(dir / "frames");
-  if (want_png) make_directory(dir / "snapshots");
   write_file_atomically(dir / "case.toml", resolved_case_toml(c));
 
   Simulation<Dim> sim(c, std::move(initial));
-  AppendFile diagnostics_file(dir / "diagnostics.csv");
-  diagnostics_file.append(diagnostics_csv_header<Dim>() + "\n");
-  PvdSeries pvd(dir / (c.name + ".pvd"));
-  // A view fixed by the initial shape (with room for it to stretch), so frames line up.
-  PngStyle style = png_style_for(sim.particles(), c.discretization.spacing, 0.35);
-  style.title = c.name;
-
-  const auto first = sim.diagnostics();
-  long frame = 0;
-  auto write_frame = [&]() {
-    const std::string number = fmt::format("{:06d}", frame);
-    const FrameInfo info{sim.time(), sim.steps(), c.name};
-    if (want_vtu) {
-      write_vtu(dir / "frames" / (number + ".vtu"), sim.particles(), info);
-      pvd.add(sim.time(), "frames/" + number + ".vtu");
-      pvd.write();
-    }
-    if (want_csv) write_csv_frame(dir / "frames" / (number + ".csv"), sim.particles());
-    if (want_png) {
-      PngStyle s = style;
-      s.time = sim.time();
-      s.speed_max = std::max(sim.diagnostics().max_speed, 1e-6);
-      write_png(dir / "snapshots" / (number + ".png"), sim.particles(), s);
-    }
-    ++frame;
-  };
-  auto write_diagnostics = [&]() { diagnostics_file.append(diagnostics_csv_row<Dim>(sim.diagnostics())); };
-
-  RunResult result;
-  result.particles = sim.particles().owned;
-  Progress progress(options.progress, c.time.end);
-  write_diagnostics();
-  write_frame();
-  double next_frame = c.output.every;
-  const double end = c.time.end;
-  try {
-    while (sim.time() < end * (1.0 - 1e-12) && (c.time.max_steps == 0 || sim.steps() < c.time.max_steps)) {
-      sim.step(std::min(next_frame, end));
-      const bool frame_due = sim.time() >= next_frame * (1.0 - 1e-12);
-      const bool last = sim.time() >= end * (1.0 - 1e-12);
-      if (sim.steps() % c.output.diagnostics_every == 0 || last) write_diagnostics();
-      if (frame_due || last) {
-        write_frame();
-        while (next_frame <= sim.time() * (1.0 + 1e-12)) next_frame += c.output.every;
-      }
-      progress.update(sim.time(), sim.steps());
-    }
-    result.completed = true;
-  } catch (const NumericalError& e) {
-    result.error = e.what();
-  }
-  progress.update(sim.time(), sim.steps(), true);
-  progress.finish();
-  diagnostics_file.flush();
-
-  const auto last = sim.diagnostics();
-  result.steps = sim.steps();
+  RunDriver<Dim> driver(c, options, sim, fill_json(c, fill), relax_json(relax));
+  driver.start();
+  RunResult result = driver.loop();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  RunSummary summary;
-  summary.case_name = c.name;
-  summary.source = c.source;
-  summary.dimension = Dim;
-  summary.particles = result.particles;
-  summary.steps = result.steps;
-  summary.simulated_time = sim.time();
-  summary.wall_seconds = result.wall_seconds;
-  summary.particle_steps_per_second =
-      result.wall_seconds > 0 ? static_cast<double>(result.particles) * result.steps / result.wall_seconds : 0.0;
-  summary.threads = omp_get_max_threads();
-  summary.peak_rss_bytes = peak_rss_bytes();
-  summary.mass_drift = (last.mass - first.mass) / first.mass;
-  summary.volume_drift = (last.volume - first.volume) / first.volume;
-  summary.extra["status"] = result.completed ? "complete" : "failed";
-  if (!result.completed) summary.extra["error"] = result.error;
-  summary.extra["dt"] = sim.dt();
-  summary.extra["dt_limit"] = sim.limits().binding();
-  summary.extra["frames"] = frame;
-  summary.extra["engine_bytes_per_particle"] =
-      static_cast<double>(sim.bytes()) / static_cast<double>(result.particles);
-  summary.extra["momentum_drift"] = (last.momentum - first.momentum).norm();
-  summary.extra["initial_state"] = fill_json(c, fill);
-  const StageSeconds& st = sim.stage_seconds();
-  summary.extra["stage_seconds"] = {{"neighbours", st.neighbours},
-                                    {"detection", st.detection},
-                                    {"density", st.density},
-                                    {"reconstruction", st.reconstruction},
-                                    {"forces", st.forces},
-                                    {"integration", st.integration}};
-  summary.extra["relaxation"] = {{"ran", relax.ran},
-                                 {"steps", relax.steps},
-                                 {"simulated_time", relax.simulated_time},
-                                 {"initial_max_speed", relax.initial_max_speed},
-                                 {"final_max_speed", relax.final_max_speed},
-                                 {"min_density", relax.min_density},
-                                 {"max_density", relax.max_density}};
-  write_summary_json(dir / "summary.json", summary);
+  driver.write_summary(result, result.wall_seconds);
+  return result;
+}
+
+template <int Dim>
+RunResult resume(const Case& c, const FoundCheckpoint& found, const RunOptions& options) {
+  const auto wall_start = Clock::now();
+  const Checkpoint& cp = found.checkpoint;
+  const std::string source = found.path.string();
+  SimulationState state;
+  nlohmann::json fill, relax;
+  try {
+    const auto& s = cp.header.at("simulation");
+    state.time = s.at("time").get<double>();
+    state.steps = s.at("steps").get<long>();
+    state.dt = s.at("dt").get<double>();
+    state.surface_work = s.at("surface_work").get<double>();
+    state.skin_rebuilds = s.at("skin_rebuilds").get<long>();
+    fill = cp.header.at("run").at("initial_state");
+    relax = cp.header.at("run").at("relaxation");
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointError(source, std::string("header: ") + e.what());
+  }
+  ParticleStore<Dim> store = restore_store_fields<Dim>(cp, source, static_cast<int>(c.bodies.size()));
+  Simulation<Dim> sim(c, std::move(store), state);
+  make_directory(options.out_dir);
+  write_file_atomically(options.out_dir / "case.toml", resolved_case_toml(c));
+  std::error_code ec;
+  fs::remove(options.out_dir / "summary.json", ec);
+  RunDriver<Dim> driver(c, options, sim, fill, relax);
+  try {
+    driver.resume(cp.header);
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointError(source, std::string("header: ") + e.what());
+  }
+  driver.set_resumed_from(state.steps);
+  RunResult result = driver.loop();
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  driver.write_summary(result, result.wall_seconds);
   return result;
 }
 
@@ -241,6 +533,35 @@ RunResult run(const Case& c, const RunOptions& options) {
 RunResult run_case(const Case& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   return c.dimension == 2 ? run<2>(c, options) : run<3>(c, options);
+}
+
+RunResult resume_run(const std::vector<std::string>& overrides, const RunOptions& options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  FoundCheckpoint found = newest_valid_checkpoint(options.out_dir / "checkpoints");
+  for (const std::string& refused : found.refused) {
+    std::fprintf(stderr, "meniscus: checkpoint refused, using an older one: %s\n", refused.c_str());
+  }
+  const nlohmann::json& h = found.checkpoint.header;
+  const std::string source = found.path.string();
+  if (!h.contains("case_toml") || !h["case_toml"].is_string() || !h.contains("dimension") ||
+      !h["dimension"].is_number_integer()) {
+    throw CheckpointError(source, "header lacks the resolved case");
+  }
+  for (const std::string& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    // The guards may change (to go on past a fault), the physics may not.
+    if (key != "time.end" && key != "time.max_steps" && key != "time.dt_min" &&
+        !key.starts_with("output.") && !key.starts_with("domain.")) {
+      throw CaseError(source, key,
+                      "cannot change on --resume: it would change the run being continued (allowed: "
+                      "time.end, time.max_steps, time.dt_min, domain.*, output.*)");
+    }
+  }
+  Case c = read_case_text(h["case_toml"].get<std::string>(), source + " (resolved case)", overrides);
+  if (h.contains("case_source") && h["case_source"].is_string()) c.source = h["case_source"].get<std::string>();
+  if (c.dimension != h["dimension"].get<int>()) throw CheckpointError(source, "dimension differs from its case");
+  std::fprintf(stderr, "resuming from %s\n", source.c_str());
+  return c.dimension == 2 ? resume<2>(c, found, options) : resume<3>(c, found, options);
 }
 
 }  // namespace meniscus

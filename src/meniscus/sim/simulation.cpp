@@ -35,6 +35,41 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
       store_(std::move(particles)),
       reorder_every_(c.discretization.reorder_every),
       dt_(limits_.dt()) {
+  init(c);
+  refresh();
+  update_time_step();
+}
+
+template <int Dim>
+Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles,
+                            const SimulationState& resume)
+    : params_{c.fluid.density, c.fluid.sound_speed, c.fluid.viscosity,
+              c.discretization.xsph_epsilon, c.smoothing_length()},
+      limits_(time_step_limits(c)),
+      kernel_(c.smoothing_length()),
+      store_(std::move(particles)),
+      reorder_every_(c.discretization.reorder_every),
+      time_(resume.time),
+      dt_(resume.dt),
+      steps_(resume.steps),
+      skin_rebuilds_(resume.skin_rebuilds) {
+  init(c);
+  surface_work_ = resume.surface_work;
+  build_lists();
+}
+
+template <int Dim>
+void Simulation<Dim>::init(const Case& c) {
+  case_ = c;
+  adaptive_dt_ = c.time.step_control == "adaptive";
+  dt_min_ = c.time.dt_min;
+  has_box_ = c.domain.has_box();
+  if (has_box_) {
+    for (int d = 0; d < Dim; ++d) {
+      box_min_[d] = c.domain.box_min[d];
+      box_max_[d] = c.domain.box_max[d];
+    }
+  }
   params_.continuity = c.discretization.density == "continuity";
   params_.density_diffusion = params_.continuity ? c.discretization.density_diffusion : 0.0;
   params_.tensile_correction = c.discretization.tensile_correction;
@@ -59,7 +94,6 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
     correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction != "none";
     correct_torque_ = correct_momentum_ && c.surface.momentum_correction == "per_piece_angular";
   }
-  refresh();
 }
 
 template <int Dim>
@@ -183,12 +217,35 @@ void Simulation<Dim>::evaluate() {
 }
 
 template <int Dim>
+void Simulation<Dim>::update_time_step() {
+  if (adaptive_dt_) {
+    double max_speed2 = 0.0, max_accel2 = 0.0;
+    const std::size_t owned = store_.owned;
+#pragma omp parallel for schedule(static) reduction(max : max_speed2, max_accel2)
+    for (std::size_t i = 0; i < owned; ++i) {
+      max_speed2 = std::max(max_speed2, store_.velocity[i].squaredNorm());
+      max_accel2 = std::max(max_accel2, store_.acceleration[i].squaredNorm());
+    }
+    set_flow_limits(limits_, case_, std::sqrt(max_speed2), std::sqrt(max_accel2));
+    dt_ = limits_.dt();
+  }
+  if (dt_ < dt_min_) {
+    throw NumericalError(fmt::format(
+        "numerical failure at step {}, time {:.9g} s: the time step {:.6g} s (set by the {} limit) "
+        "fell below time.dt_min = {:.6g} s",
+        steps_, time_, dt_, limits_.binding(), dt_min_));
+  }
+}
+
+template <int Dim>
 void Simulation<Dim>::step(double until) {
+  update_time_step();  // throws before anything has moved
   double dt = dt_;
   // Land exactly on `until` rather than overshoot it or leave a sliver of a step.
   if (time_ + dt * (1.0 + 1e-9) >= until) dt = until - time_;
   if (!(dt > 0.0)) return;
 
+  const SimulationState start_state = state();
   const double start = omp_get_wtime();
   const double evaluated_before = stage_seconds_.detection + stage_seconds_.density +
                                   stage_seconds_.reconstruction + stage_seconds_.forces;
@@ -215,6 +272,13 @@ void Simulation<Dim>::step(double until) {
   correct_full_step(store_, dt, params_.continuity);
   time_ += dt;
   ++steps_;
+  // Checked before the lists are rebuilt, so that the message names the state as the step left
+  // it, and no reordering has happened before the roll-back.
+  if (const auto [i, what] = first_bad_particle(false); what != nullptr) {
+    const std::string message = failure_message("step", i, what);
+    roll_back(start_state);
+    throw NumericalError(message);
+  }
   double t0 = omp_get_wtime();
   rebuild_neighbours();
   lists += omp_get_wtime() - t0;
@@ -225,7 +289,11 @@ void Simulation<Dim>::step(double until) {
     lists += omp_get_wtime() - t0;
   }
   evaluate();
-  check_finite("step");
+  if (const auto [i, what] = first_bad_particle(true); what != nullptr) {
+    const std::string message = failure_message("step", i, what);
+    roll_back(start_state);
+    throw NumericalError(message);
+  }
   const double evaluated = stage_seconds_.detection + stage_seconds_.density +
                            stage_seconds_.reconstruction + stage_seconds_.forces -
                            evaluated_before;
@@ -234,33 +302,70 @@ void Simulation<Dim>::step(double until) {
 }
 
 template <int Dim>
-void Simulation<Dim>::check_finite(const char* stage) const {
+void Simulation<Dim>::roll_back(const SimulationState& start) {
+  // position0 / velocity0 / density0 were permuted with everything else if the lists were
+  // reordered, and shifting moves position only: they are the start of the step.
+  const std::size_t owned = store_.owned;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < owned; ++i) {
+    store_.position[i] = store_.position0[i];
+    store_.velocity[i] = store_.velocity0[i];
+    if (params_.continuity) store_.density[i] = store_.density0[i];
+  }
+  time_ = start.time;
+  steps_ = start.steps;
+  surface_work_ = start.surface_work;
+  build_lists();
+  evaluate();
+}
+
+template <int Dim>
+std::pair<std::size_t, const char*> Simulation<Dim>::first_bad_particle(bool acceleration) const {
   // A particle faster than the sound speed means the weakly compressible model has broken down
   // (the flow speeds of these problems are a small fraction of c): an exploding run, stopped
   // here with a message rather than when its particles leave the neighbour grid.
   const double speed_limit2 = params_.sound_speed * params_.sound_speed;
-  std::size_t first = store_.owned;
   const std::size_t owned = store_.owned;
+  auto bad = [&](std::size_t i) -> const char* {
+    const Vec<Dim>& x = store_.position[i];
+    if (!x.allFinite()) return "a non-finite position";
+    if (!store_.velocity[i].allFinite()) return "a non-finite velocity";
+    if (!std::isfinite(store_.density[i])) return "a non-finite density";
+    if (acceleration && !store_.acceleration[i].allFinite()) return "a non-finite acceleration";
+    if (store_.velocity[i].squaredNorm() > speed_limit2) return "a speed above the sound speed";
+    if (has_box_ && ((x.array() < box_min_.array()).any() || (x.array() > box_max_.array()).any())) {
+      return "left the [domain] box";
+    }
+    return nullptr;
+  };
+  std::size_t first = owned;
 #pragma omp parallel for schedule(static) reduction(min : first)
   for (std::size_t i = 0; i < owned; ++i) {
-    if (!store_.position[i].allFinite() || !store_.velocity[i].allFinite() ||
-        !std::isfinite(store_.density[i]) || !store_.acceleration[i].allFinite() ||
-        store_.velocity[i].squaredNorm() > speed_limit2) {
-      first = std::min(first, i);
-    }
+    if (bad(i) != nullptr) first = std::min(first, i);
   }
-  if (first == owned) return;
-  const std::size_t i = first;
-  const char* what = !store_.position[i].allFinite()     ? "a non-finite position"
-                     : !store_.velocity[i].allFinite()   ? "a non-finite velocity"
-                     : !std::isfinite(store_.density[i]) ? "a non-finite density"
-                     : !store_.acceleration[i].allFinite() ? "a non-finite acceleration"
-                                                           : "a speed above the sound speed";
-  throw NumericalError(fmt::format(
+  return {first, first < owned ? bad(first) : nullptr};
+}
+
+template <int Dim>
+std::string Simulation<Dim>::failure_message(const char* stage, std::size_t i, const char* what) const {
+  const Vec<Dim>& x = store_.position[i];
+  std::string box;
+  if (has_box_) {
+    box = fmt::format("; box [{}] to [{}] m", fmt::join(box_min_.data(), box_min_.data() + Dim, ", "),
+                      fmt::join(box_max_.data(), box_max_.data() + Dim, ", "));
+  }
+  return fmt::format(
       "numerical failure ({}) at step {}, time {:.9g} s: particle {} has {} (density {:.6g} "
-      "kg/m^3, speed {:.6g} m/s, sound speed {:.6g} m/s, at {})",
+      "kg/m^3, speed {:.6g} m/s, sound speed {:.6g} m/s, acceleration {:.6g} m/s^2, at {} m{})",
       stage, steps_, time_, store_.id[i], what, store_.density[i], store_.velocity[i].norm(),
-      params_.sound_speed, fmt::join(store_.position[i].data(), store_.position[i].data() + Dim, ", ")));
+      params_.sound_speed, store_.acceleration[i].norm(), fmt::join(x.data(), x.data() + Dim, ", "), box);
+}
+
+template <int Dim>
+void Simulation<Dim>::check_finite(const char* stage) const {
+  if (const auto [i, what] = first_bad_particle(true); what != nullptr) {
+    throw NumericalError(failure_message(stage, i, what));
+  }
 }
 
 template <int Dim>

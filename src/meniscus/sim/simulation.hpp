@@ -24,6 +24,8 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "meniscus/case/case.hpp"
@@ -39,10 +41,21 @@
 
 namespace meniscus {
 
-// A numerical failure: names the step, time, particle and quantity.
+// A numerical failure: names the step, time, particle and quantity. When it is thrown by
+// step(), the simulation has been put back to the state at the start of that step (the last
+// good state), re-evaluated, so that it can be written out and checkpointed.
 class NumericalError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// The scalars a checkpoint needs besides the particle store.
+struct SimulationState {
+  double time = 0.0;
+  long steps = 0;
+  double dt = 0.0;
+  double surface_work = 0.0;
+  long skin_rebuilds = 0;
 };
 
 // Wall seconds spent in each part of the step, summed over the run (for summary.json and
@@ -69,8 +82,20 @@ class Simulation {
   static constexpr double kSkin = 0.04;
 
   Simulation(const Case& c, ParticleStore<Dim> particles);
+  // Continues from a checkpoint: `particles` with every field as saved, derived ones included.
+  // Only the neighbour lists are rebuilt (from the same positions in the same order, so they
+  // are the same lists); nothing is re-evaluated, so the next step is bitwise the step the
+  // saved run would have taken.
+  Simulation(const Case& c, ParticleStore<Dim> particles, const SimulationState& resume);
 
-  // Advances one step of size dt() (clipped so as not to pass `until`).
+  SimulationState state() const {
+    return {time_, steps_, dt_, surface_work_, skin_rebuilds_};
+  }
+
+  // Advances one step of size dt() (clipped so as not to pass `until`). With step_control =
+  // "adaptive" dt() is first recomputed from the flow. Throws NumericalError, the state put
+  // back to the start of the step, on a non-finite value, a speed above c, a particle outside
+  // [domain] box, or a time step below time.dt_min.
   void step(double until = std::numeric_limits<double>::infinity());
 
   double time() const { return time_; }
@@ -109,12 +134,27 @@ class Simulation {
   void build_lists();
   void evaluate();
   void check_finite(const char* stage) const;
+  // The first owned particle with a non-finite or out-of-range value, and what is wrong with
+  // it; {owned, nullptr} when all are good. Accelerations only with `acceleration`.
+  std::pair<std::size_t, const char*> first_bad_particle(bool acceleration) const;
+  std::string failure_message(const char* stage, std::size_t i, const char* what) const;
+  void update_time_step();
+  // Puts the state of the start of the step back (position0, velocity0, density0) and
+  // re-evaluates it: the last good state.
+  void roll_back(const SimulationState& start);
   double list_radius() const;
   double detection_list_radius() const;
   const CellList<Dim>& detection_cells() const { return wide_detection_ ? detection_cells_ : cells_; }
 
+  void init(const Case& c);
+
   SphParams params_;
   TimeStepLimits limits_;
+  bool adaptive_dt_ = false;
+  double dt_min_ = 0.0;
+  Case case_;  // for the flow limits of the adaptive step
+  bool has_box_ = false;
+  Vec<Dim> box_min_ = Vec<Dim>::Zero(), box_max_ = Vec<Dim>::Zero();
   CubicSpline<Dim> kernel_;
   ParticleStore<Dim> store_;
   CellList<Dim> cells_;  // to the kernel support 2h: every pair loop
