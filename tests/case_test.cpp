@@ -392,7 +392,15 @@ TEST(CaseErrors, ShapeYieldsNoParticles) {
 
 TEST(CaseErrors, TooManyParticles) {
   expect_error(replace(minimal_case(), "spacing = 2.5e-4", "spacing = 1e-7"),
-               "discretization.spacing", {"particles", "GB", "50 million"});
+               "discretization.spacing", {"particles at spacing 1e-07 m", "GiB", "use a larger spacing"});
+}
+
+TEST(CaseErrors, DomainBoxInsideOut) {
+  expect_error(minimal_case() + "\n[domain]\nbox_min = [0.0, -1.0]\nbox_max = [-1.0, 1.0]\n",
+               "domain.box_max", {"must be above domain.box_min", "axis 0"});
+  // One corner alone: the other is the origin, here below it.
+  expect_error(minimal_case() + "\n[domain]\nbox_min = [1.0, 1.0]\n", "domain.box_max",
+               {"both corners zero means no box"});
 }
 
 TEST(CaseErrors, MissingFile) {

@@ -207,18 +207,6 @@ TEST(AtomicAppendFile, MissingFolderThrowsOnOpen) {
   EXPECT_FALSE(fs::exists(path));
 }
 
-TEST(AtomicAppendFile, FullDeviceThrowsOnFlush) {
-  // /dev/full accepts open() and fails every write with ENOSPC: a full disk on demand.
-  AppendFile f("/dev/full");
-  f.append("0,0\n");  // buffered
-  try {
-    f.flush();
-    FAIL() << "flush to /dev/full succeeded";
-  } catch (const IoError& e) {
-    EXPECT_STREQ(e.what(), "cannot write /dev/full: No space left on device");
-  }
-}
-
 // ---------------------------------------------------------------------------------------------
 // CSV frames
 

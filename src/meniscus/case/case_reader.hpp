@@ -1,7 +1,8 @@
 #pragma once
 // Reading a case: TOML text -> overrides (--set) -> validation against the key table
-// (case_schema.hpp) -> geometry checks (setup/fill.hpp) -> Case. Every problem is a CaseError
-// "FILE: KEY: REASON", so a bad case is refused before anything is computed or written.
+// (case_schema.hpp) -> geometry checks and the particle budget (setup/fill.hpp,
+// setup/particle_budget.hpp) -> Case. Every problem is a CaseError "FILE: KEY: REASON", so a
+// bad case is refused before anything is computed, allocated or written.
 #include <filesystem>
 #include <string>
 #include <string_view>

@@ -1,6 +1,7 @@
 #include "meniscus/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -32,10 +33,11 @@ class Descriptor {
   int fd_;
 };
 
-// Returns 0 or errno; retries short writes and EINTR.
-int write_all(int fd, std::string_view bytes) {
+// Returns 0 or errno; retries short writes and EINTR. `written` gets the bytes that made it.
+int write_all(int fd, std::string_view bytes, std::size_t* written = nullptr) {
   const char* data = bytes.data();
   std::size_t left = bytes.size();
+  if (written != nullptr) *written = 0;
   while (left > 0) {
     const ssize_t n = ::write(fd, data, left);
     if (n < 0) {
@@ -45,6 +47,7 @@ int write_all(int fd, std::string_view bytes) {
     if (n == 0) return EIO;  // no progress and no reason: do not spin
     data += n;
     left -= static_cast<std::size_t>(n);
+    if (written != nullptr) *written += static_cast<std::size_t>(n);
   }
   return 0;
 }
@@ -92,45 +95,64 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
 }
 
 AppendFile::AppendFile(std::filesystem::path path) : path_(std::move(path)) {
-  file_ = std::fopen(path_.c_str(), "ae");  // "e": O_CLOEXEC, so child processes do not inherit it
-  if (file_ == nullptr) throw IoError(path_, errno_text(errno));
+  // O_CLOEXEC, so child processes do not inherit it.
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError(path_, errno_text(errno));
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0) {
+    const int error = errno;
+    ::close(std::exchange(fd_, -1));
+    throw IoError(path_, errno_text(error));
+  }
+  length_ = st.st_size;
 }
 
 AppendFile::~AppendFile() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (fd_ >= 0) ::close(fd_);
 }
 
 AppendFile::AppendFile(AppendFile&& other) noexcept
-    : path_(std::move(other.path_)), file_(std::exchange(other.file_, nullptr)) {}
+    : path_(std::move(other.path_)),
+      fd_(std::exchange(other.fd_, -1)),
+      length_(other.length_) {}
 
 AppendFile& AppendFile::operator=(AppendFile&& other) noexcept {
   if (this != &other) {
-    if (file_ != nullptr) std::fclose(file_);
+    if (fd_ >= 0) ::close(fd_);
     path_ = std::move(other.path_);
-    file_ = std::exchange(other.file_, nullptr);
+    fd_ = std::exchange(other.fd_, -1);
+    length_ = other.length_;
   }
   return *this;
 }
 
 void AppendFile::append(std::string_view bytes) {
-  if (file_ == nullptr) throw IoError(path_, "file is closed");
-  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
-    throw IoError(path_, errno_text(errno));
+  flush();  // a removed file would take rows without complaint
+  std::size_t written = 0;
+  const int error = write_all(fd_, bytes, &written);
+  if (error == 0) {
+    length_ += static_cast<std::int64_t>(bytes.size());
+    return;
   }
+  std::string reason = errno_text(error);
+  // Part of the row reached the file: cut it off, so that readers never see half a row.
+  if (written > 0 && ::ftruncate(fd_, static_cast<off_t>(length_)) != 0) {
+    reason += " (and the partial row could not be removed: " + errno_text(errno) + ")";
+  }
+  throw IoError(path_, reason);
 }
 
 void AppendFile::flush() {
-  if (file_ == nullptr) throw IoError(path_, "file is closed");
-  if (std::fflush(file_) != 0) throw IoError(path_, errno_text(errno));
+  if (fd_ < 0) throw IoError(path_, "file is closed");
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0) throw IoError(path_, errno_text(errno));
+  if (st.st_nlink == 0) throw IoError(path_, errno_text(ENOENT));
 }
 
 void AppendFile::close() {
-  if (file_ == nullptr) return;
-  const int flushed = std::fflush(file_);
-  const int flush_error = errno;
-  const int closed = std::fclose(std::exchange(file_, nullptr));
-  if (flushed != 0) throw IoError(path_, errno_text(flush_error));
-  if (closed != 0) throw IoError(path_, errno_text(errno));
+  if (fd_ < 0) return;
+  // No retry on EINTR: Linux has released the descriptor by then.
+  if (::close(std::exchange(fd_, -1)) != 0) throw IoError(path_, errno_text(errno));
 }
 
 }  // namespace meniscus

@@ -2,7 +2,7 @@
 // Crash-safe output. Every result file is written to PATH.tmp and renamed over PATH only when
 // complete, so a reader (ParaView, a resume, a plot script) never sees a truncated file under the
 // final name, even if the disk fills or the run is killed mid-write.
-#include <cstdio>
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -31,8 +31,10 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
 // The temporary name write_file_atomically uses (exposed so tests can check it is cleaned up).
 std::filesystem::path temporary_path_for(const std::filesystem::path& path);
 
-// A file grown row by row (diagnostics.csv). Append-only, so a crash loses at most the rows not
-// yet flushed; writing whole rows per append() is the caller's job.
+// A file grown row by row (diagnostics.csv). Unbuffered: each append() is one write(2) on an
+// O_APPEND descriptor, so every row is in the kernel when append() returns and survives a kill
+// of this process (not of the machine: no fsync). A write that fails or stops short (full disk,
+// file-size limit) is cut back off with ftruncate, so the file only ever holds whole appends.
 class AppendFile {
  public:
   explicit AppendFile(std::filesystem::path path);  // opens for append, creating it; IoError
@@ -42,19 +44,21 @@ class AppendFile {
   AppendFile(const AppendFile&) = delete;
   AppendFile& operator=(const AppendFile&) = delete;
 
-  void append(std::string_view bytes);  // IoError on a short write
-  // Hands buffered rows to the kernel (fflush, no fsync: cheap enough to call every row, and
-  // the rows survive a crash of this process, if not of the machine).
+  // All of `bytes` or nothing: IoError (the file back at its length before the call) otherwise.
+  // Checks first as flush() does.
+  void append(std::string_view bytes);
+  // Nothing is buffered; checks the file is open and still has a name (IoError "No such file or
+  // directory" when it, or its folder, was removed while open: appends would go nowhere).
   void flush();
-  // Flushes and closes; IoError if the last buffered bytes could not be written. The destructor
-  // closes too but cannot report.
+  // Closes; IoError if close() reports one. The destructor closes too but cannot report.
   void close();
 
   const std::filesystem::path& path() const { return path_; }
 
  private:
   std::filesystem::path path_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;
+  std::int64_t length_ = 0;  // bytes in the file after the last whole append
 };
 
 }  // namespace meniscus

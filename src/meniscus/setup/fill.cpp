@@ -14,6 +14,7 @@
 #include "meniscus/neighbours/cell_list.hpp"
 #include "meniscus/physics/density.hpp"
 #include "meniscus/setup/body_fitted.hpp"
+#include "meniscus/setup/particle_budget.hpp"
 #include "meniscus/setup/rest_masses.hpp"
 
 namespace meniscus {
@@ -167,21 +168,6 @@ std::optional<Vec<Dim>> first_point_inside(const Shape<Dim>& from, const Shape<D
 template <int Dim>
 bool has_lattice_points(const Shape<Dim>& shape, double dx) {
   return shape.contains_offset(lattice_phase(shape, dx) * dx);
-}
-
-void check_particle_budget(const Case& c) {
-  const double n = estimate_particle_count(c);
-  if (!(n <= kMaxParticles)) {
-    const double bytes = n * (c.dimension == 2 ? kBytesPerParticle2d : kBytesPerParticle3d);
-    throw CaseError(
-        c.source, "discretization.spacing",
-        fmt::format("the bodies would need about {:.3g} particles at spacing {} m, about {:.3g} GB "
-                    "of memory (~{} B per particle in {}D); the limit is {:.0f} million: use a "
-                    "larger spacing or smaller bodies",
-                    n, c.discretization.spacing, bytes / 1e9,
-                    c.dimension == 2 ? kBytesPerParticle2d : kBytesPerParticle3d, c.dimension,
-                    kMaxParticles / 1e6));
-  }
 }
 
 template <int Dim>

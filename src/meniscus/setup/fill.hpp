@@ -17,12 +17,6 @@
 
 namespace meniscus {
 
-// More than this is refused before anything is allocated (a typo in the spacing, usually).
-inline constexpr double kMaxParticles = 50.0e6;
-// Rough bytes per particle, all fields and neighbour lists included (for the refusal message).
-inline constexpr double kBytesPerParticle2d = 600.0;
-inline constexpr double kBytesPerParticle3d = 1000.0;
-
 // How the initial state of each body came out (logged by the run, written to summary.json).
 struct BodyFillReport {
   std::string layout;           // "layers" or "packed" (body_fitted.hpp), or "lattice"
@@ -71,7 +65,8 @@ std::vector<Vec<Dim>> lattice_offsets(const Shape<Dim>& shape, double dx);
 double estimate_particle_count(const Case& c);
 
 // Refuses, with CaseError, a case whose bodies cannot be filled sensibly:
-//   key discretization.spacing: more than kMaxParticles particles (estimated, nothing filled);
+//   key discretization.spacing: more particles (estimated, nothing filled) than the memory
+//     available holds or the indices can number (check_particle_budget, particle_budget.hpp);
 //   key body[i]: body i yields no particles;
 //   key body[j]: a lattice point of body i lies inside body j ("overlaps body[i]").
 // The case reader calls it, so a bad case is refused before any output is written.
