@@ -152,6 +152,7 @@ class CheckpointFolder : public ::testing::Test {
     dir_ = fs::temp_directory_path() /
            ("meniscus_ckpt_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
+    fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;

@@ -343,6 +343,17 @@ Case Reader::build(const toml::table& root) const {
          fmt::format("needs discretization.density = \"continuity\" (got \"{}\")",
                      c.discretization.density));
   }
+  // The guard box: both corners or neither, the lower below the upper on every axis.
+  if (c.domain.has_box()) {
+    for (int d = 0; d < c.dimension; ++d) {
+      if (!(c.domain.box_min[d] < c.domain.box_max[d])) {
+        fail("domain.box_max",
+             fmt::format("must be above domain.box_min on every axis (axis {}: {} is not above {}; "
+                         "both corners zero means no box)",
+                         d, c.domain.box_max[d], c.domain.box_min[d]));
+      }
+    }
+  }
   return c;
 }
 

@@ -37,9 +37,9 @@ long step_of(const fs::path& file) {
 CheckpointSeries::CheckpointSeries(fs::path folder, int keep) : folder_(std::move(folder)), keep_(keep) {}
 
 fs::path CheckpointSeries::write(const Checkpoint& checkpoint, long step) const {
+  // The folder is not created here: if the run's folder has vanished, the write must fail, not
+  // quietly rebuild part of it.
   std::error_code ec;
-  fs::create_directories(folder_, ec);
-  if (ec) throw IoError(folder_, ec.message(), "create");
   const fs::path file = folder_ / fmt::format("{}{:012d}{}", kPrefix, step, kSuffix);
   write_file_atomically(file, encode_checkpoint(checkpoint));
   // Only once the new one is on disk: a failure above leaves the older ones.

@@ -13,8 +13,8 @@ class CheckpointSeries {
  public:
   CheckpointSeries(std::filesystem::path folder, int keep);
 
-  // Writes the checkpoint of `step`, then deletes all but the newest `keep`. IoError on failure
-  // (an older checkpoint is then still there).
+  // Writes the checkpoint of `step` into the folder (which must exist), then deletes all but the
+  // newest `keep`. IoError on failure (an older checkpoint is then still there).
   std::filesystem::path write(const Checkpoint& checkpoint, long step) const;
 
   const std::filesystem::path& folder() const { return folder_; }

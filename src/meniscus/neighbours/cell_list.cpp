@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace meniscus {
@@ -32,7 +33,11 @@ void CellList<Dim>::bin(std::span<const V> positions, double radius) {
     dims_[d] = static_cast<std::int64_t>((hi[d] - lo[d]) / cell_size_) + 1;
     cells *= static_cast<double>(dims_[d]);
   }
-  const double limit = static_cast<double>(std::max<std::size_t>(kMaxCellsPerParticle * n, std::size_t{1} << 21));
+  // Cell numbers are stored as 32-bit indices: the grid may not outgrow them, however many
+  // particles there are.
+  const double limit = std::min(
+      static_cast<double>(std::max<std::size_t>(kMaxCellsPerParticle * n, std::size_t{1} << 21)),
+      static_cast<double>(std::numeric_limits<std::uint32_t>::max() - 1));
   if (cells > limit) {
     throw std::runtime_error(fmt::format(
         "neighbour search: particles spread over {:.3g} m, which would need {:.3g} cells of "

@@ -224,6 +224,7 @@ class RunDriver {
         want_png_(c.wants("png")) {
     if (want_vtu_ || want_csv_) make_directory(dir_ / "frames");
     if (want_png_) make_directory(dir_ / "snapshots");
+    make_directory(checkpoints_.folder());  // a signal or a failure writes one in any case
   }
 
   // A new run: header, the first row and frame.
@@ -313,8 +314,13 @@ class RunDriver {
     } catch (const NumericalError& e) {
       // The simulation is back at the start of the failed step: the last good state.
       result.error = e.what();
-      write_last_good_state();
-      result.checkpoint = write_checkpoint("failure");
+      try {
+        write_last_good_state();
+        result.checkpoint = write_checkpoint("failure");
+      } catch (const IoError& io) {
+        // Both are reported; the numerical failure is what stopped the run.
+        result.error += fmt::format("; the last good state could not be saved: {}", io.what());
+      }
     }
     progress.update(sim_.time(), sim_.steps(), true);
     progress.finish();
@@ -469,6 +475,18 @@ class RunDriver {
   long resumed_from_ = -1;
 };
 
+// summary.json last. A run that stopped short keeps its own message if the summary cannot be
+// written either (the I/O error is added to it); a complete run without it is an I/O failure.
+template <int Dim>
+void write_summary_of(RunDriver<Dim>& driver, RunResult& result) {
+  try {
+    driver.write_summary(result, result.wall_seconds);
+  } catch (const IoError& io) {
+    if (result.completed) throw;
+    result.error += fmt::format("; summary.json could not be written: {}", io.what());
+  }
+}
+
 template <int Dim>
 RunResult run(const Case& c, const RunOptions& options) {
   const auto wall_start = Clock::now();
@@ -486,7 +504,7 @@ RunResult run(const Case& c, const RunOptions& options) {
   driver.start();
   RunResult result = driver.loop();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  driver.write_summary(result, result.wall_seconds);
+  write_summary_of(driver, result);
   return result;
 }
 
@@ -524,7 +542,7 @@ RunResult resume(const Case& c, const FoundCheckpoint& found, const RunOptions& 
   driver.set_resumed_from(state.steps);
   RunResult result = driver.loop();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  driver.write_summary(result, result.wall_seconds);
+  write_summary_of(driver, result);
   return result;
 }
 
