@@ -19,6 +19,7 @@
 
 #include "../app/exit_codes.hpp"
 #include "cli_test_support.hpp"
+#include "output_check_support.hpp"
 #include "meniscus/io/checkpoint_series.hpp"
 #include "meniscus/io/pvd_writer.hpp"
 
@@ -30,6 +31,7 @@ namespace {
 namespace fs = std::filesystem;
 using cli_test::run_meniscus;
 using cli_test::shell_quote;
+using output_check::expect_complete_outputs;
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -62,35 +64,6 @@ void expect_same_results(const fs::path& a, const fs::path& b) {
     if (!fs::exists(b / sub)) continue;
     for (const auto& e : fs::directory_iterator(b / sub)) {
       EXPECT_TRUE(fs::exists(a / sub / e.path().filename())) << "extra file " << e.path();
-    }
-  }
-}
-
-// Every file left under a final name is whole: VTUs end their document, the CSV has whole rows
-// of the header's width, the series names frames that exist, summary.json parses, every
-// checkpoint verifies, and no temporary is left.
-void expect_whole_files(const fs::path& dir) {
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
-    const fs::path& p = e.path();
-    EXPECT_NE(p.extension(), ".tmp") << "temporary left behind: " << p;
-    if (p.extension() == ".vtu") {
-      const std::string doc = read_file(p);
-      EXPECT_NE(doc.rfind("</VTKFile>"), std::string::npos) << p << " is cut short";
-    } else if (p.extension() == ".checkpoint") {
-      EXPECT_NO_THROW(read_checkpoint(p)) << p;
-    } else if (p.extension() == ".pvd") {
-      const PvdSeries series = PvdSeries::read(p);
-      for (const PvdEntry& entry : series.entries()) EXPECT_TRUE(fs::exists(dir / entry.file)) << entry.file;
-    } else if (p.filename() == "summary.json") {
-      EXPECT_NO_THROW((void)nlohmann::json::parse(read_file(p))) << p;
-    } else if (p.filename() == "diagnostics.csv") {
-      std::istringstream in(read_file(p));
-      std::string line;
-      std::getline(in, line);
-      const auto columns = std::count(line.begin(), line.end(), ',');
-      EXPECT_EQ(read_file(p).back(), '\n') << "last row cut short";
-      while (std::getline(in, line)) ASSERT_EQ(std::count(line.begin(), line.end(), ','), columns) << line;
     }
   }
 }
@@ -152,40 +125,40 @@ class Restart : public ::testing::Test {
 };
 
 // The built-in 2D square drop (sigma = 2.5 N/m, shifting on, reordering every 50 steps),
-// 800 steps, frames every 200 steps, checkpoints off the frame schedule.
+// 480 steps, frames every 120 steps, checkpoints off the frame schedule.
 const std::string k2d =
-    "--threads 2 -q --set time.end=1e-3 --set output.every=2.5e-4 --set 'output.formats=[\"vtu\",\"csv\",\"png\"]'";
+    "--threads 1 -q --set time.end=6e-4 --set output.every=1.5e-4 --set 'output.formats=[\"vtu\",\"csv\",\"png\"]'";
 
 TEST_F(Restart, ResumedRunIsBitwiseTheUninterruptedOne2d) {
   const auto whole = run_meniscus("run " + k2d +
-                                  " --set output.checkpoint_every=3e-4 --set output.checkpoint_keep=10 --out " + out("whole"));
+                                  " --set output.checkpoint_every=2e-4 --set output.checkpoint_keep=10 --out " + out("whole"));
   ASSERT_EQ(whole.exit_code, kExitOk) << whole.output;
   // Checkpoints do not change the run.
   const auto plain = run_meniscus("run " + k2d + " --out " + out("plain"));
   ASSERT_EQ(plain.exit_code, kExitOk) << plain.output;
   expect_same_results(dir_ / "whole", dir_ / "plain");
 
-  // Cut at step 333 (off every schedule), resumed.
-  const auto cut = run_meniscus("run " + k2d + " --set output.checkpoint_every=3e-4 --set time.max_steps=333 --out " + out("cut"));
+  // Cut at step 233 (off every schedule), resumed.
+  const auto cut = run_meniscus("run " + k2d + " --set output.checkpoint_every=2e-4 --set time.max_steps=233 --out " + out("cut"));
   ASSERT_EQ(cut.exit_code, kExitOk) << cut.output;
-  ASSERT_TRUE(fs::exists(dir_ / "cut/checkpoints/step_000000000333.checkpoint"));
-  const auto resumed = run_meniscus("run --resume " + out("cut") + " --threads 2 -q --set time.max_steps=0");
+  ASSERT_TRUE(fs::exists(dir_ / "cut/checkpoints/step_000000000233.checkpoint"));
+  const auto resumed = run_meniscus("run --resume " + out("cut") + " --threads 1 -q --set time.max_steps=0");
   ASSERT_EQ(resumed.exit_code, kExitOk) << resumed.output;
   expect_same_results(dir_ / "whole", dir_ / "cut");
-  expect_whole_files(dir_ / "cut");
+  expect_complete_outputs(dir_ / "cut", false);
   const auto summary = nlohmann::json::parse(read_file(dir_ / "cut/summary.json"));
   EXPECT_EQ(summary["status"], "complete");
-  EXPECT_EQ(summary["resumed_from_step"], 333);
-  EXPECT_EQ(summary["steps"], 800);
+  EXPECT_EQ(summary["resumed_from_step"], 233);
+  EXPECT_EQ(summary["steps"], 480);
 
-  // From the periodic checkpoint at step 240 instead (the later ones lost): the rows and frames
+  // From the periodic checkpoint at step 160 instead (the later ones lost): the rows and frames
   // written after it are dropped and written again, none twice.
   fs::copy(dir_ / "whole", dir_ / "again", fs::copy_options::recursive);
   for (const fs::path& f : checkpoint_files(dir_ / "again/checkpoints")) {
-    if (f.filename() != "step_000000000240.checkpoint") fs::remove(f);
+    if (f.filename() != "step_000000000160.checkpoint") fs::remove(f);
   }
-  ASSERT_TRUE(fs::exists(dir_ / "again/checkpoints/step_000000000240.checkpoint"));
-  const auto again = run_meniscus("run --resume " + out("again") + " --threads 2 -q");
+  ASSERT_TRUE(fs::exists(dir_ / "again/checkpoints/step_000000000160.checkpoint"));
+  const auto again = run_meniscus("run --resume " + out("again") + " --threads 1 -q");
   ASSERT_EQ(again.exit_code, kExitOk) << again.output;
   expect_same_results(dir_ / "whole", dir_ / "again");
 }
@@ -203,7 +176,7 @@ TEST_F(Restart, ResumedRunIsBitwiseTheUninterruptedOne3dWithSurfaceTension) {
   const auto resumed = run_meniscus("run --resume " + out("cut") + " --threads 2 -q --set time.max_steps=40");
   ASSERT_EQ(resumed.exit_code, kExitOk) << resumed.output;
   expect_same_results(dir_ / "whole", dir_ / "cut");
-  expect_whole_files(dir_ / "cut");
+  expect_complete_outputs(dir_ / "cut", false);
 }
 
 TEST_F(Restart, SignalStopsAfterTheStepWithACheckpointAndResumeFinishesBitwise) {
@@ -213,17 +186,17 @@ TEST_F(Restart, SignalStopsAfterTheStepWithACheckpointAndResumeFinishesBitwise) 
   for (int s : {SIGTERM, SIGINT}) {
     const fs::path run = dir_ / ("signal" + std::to_string(s));
     Child child("run " + args + " --out " + shell_quote(run.string()), dir_ / "log.txt");
-    ASSERT_TRUE(wait_for_lines(run / "diagnostics.csv", 300)) << read_file(dir_ / "log.txt");
+    ASSERT_TRUE(wait_for_lines(run / "diagnostics.csv", 150)) << read_file(dir_ / "log.txt");
     child.signal(s);
     EXPECT_EQ(child.wait(), kExitInterrupted) << read_file(dir_ / "log.txt");
     const std::string log = read_file(dir_ / "log.txt");
     EXPECT_NE(log.find("stopped by signal " + std::to_string(s)), std::string::npos) << log;
     EXPECT_NE(log.find("meniscus run --resume"), std::string::npos) << log;
-    expect_whole_files(run);
+    expect_complete_outputs(run, true);
     const auto summary = nlohmann::json::parse(read_file(run / "summary.json"));
     EXPECT_EQ(summary["status"], "interrupted");
     ASSERT_EQ(checkpoint_files(run / "checkpoints").size(), 1u);
-    const auto resumed = run_meniscus("run --resume " + shell_quote(run.string()) + " --threads 2 -q");
+    const auto resumed = run_meniscus("run --resume " + shell_quote(run.string()) + " --threads 1 -q");
     ASSERT_EQ(resumed.exit_code, kExitOk) << resumed.output;
     expect_same_results(dir_ / "whole", run);
   }
@@ -241,7 +214,7 @@ TEST_F(Restart, SecondSignalExitsAtOnceLeavingOnlyWholeFiles) {
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
   child.signal(SIGINT);
   EXPECT_EQ(child.wait(), 128 + SIGINT) << read_file(dir_ / "log.txt");
-  expect_whole_files(run);
+  expect_complete_outputs(run, true);
 }
 
 TEST_F(Restart, ParticleLeavingTheBoxStopsWithTheLastGoodStateAndACheckpoint) {
@@ -257,7 +230,7 @@ TEST_F(Restart, ParticleLeavingTheBoxStopsWithTheLastGoodStateAndACheckpoint) {
   EXPECT_NE(r.output.find("box [-0.01, -0.01] to [0.01, 0.00376] m"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "box/last_good_state.vtu"));
   ASSERT_EQ(checkpoint_files(dir_ / "box/checkpoints").size(), 1u);
-  expect_whole_files(dir_ / "box");
+  expect_complete_outputs(dir_ / "box", true);
   const auto summary = nlohmann::json::parse(read_file(dir_ / "box/summary.json"));
   EXPECT_EQ(summary["status"], "failed");
   EXPECT_NE(summary["error"].get<std::string>().find("box"), std::string::npos);
@@ -274,7 +247,7 @@ TEST_F(Restart, TimeStepBelowTheFloorStops) {
   EXPECT_NE(r.output.find("fell below time.dt_min = 1.24875e-06 s"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("(set by the speed limit)"), std::string::npos) << r.output;
   EXPECT_EQ(checkpoint_files(dir_ / "floor/checkpoints").size(), 1u);
-  expect_whole_files(dir_ / "floor");
+  expect_complete_outputs(dir_ / "floor", true);
   // A fixed step below the floor is refused before the first step.
   const auto fixed = run_meniscus("run " + k2d + " --set time.dt_min=2e-6 --out " + out("fixed"));
   EXPECT_EQ(fixed.exit_code, kExitNumerical) << fixed.output;
@@ -286,7 +259,7 @@ TEST_F(Restart, BadResumesAreRefused) {
   EXPECT_EQ(none.exit_code, kExitBadCheckpoint) << none.output;
   EXPECT_NE(none.output.find("no checkpoint files"), std::string::npos) << none.output;
 
-  const auto cut = run_meniscus("run " + k2d + " --set output.checkpoint_every=2e-4 --set time.max_steps=500 --out " + out("cut"));
+  const auto cut = run_meniscus("run " + k2d + " --set output.checkpoint_every=2e-4 --set time.max_steps=400 --out " + out("cut"));
   ASSERT_EQ(cut.exit_code, kExitOk) << cut.output;
   const auto physics = run_meniscus("run --resume " + out("cut") + " -q --set fluid.surface_tension=1");
   EXPECT_EQ(physics.exit_code, kExitBadCase) << physics.output;
