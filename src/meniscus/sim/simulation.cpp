@@ -28,6 +28,16 @@ Reconstruction reconstruction_of(const std::string& name) {
 
 template <int Dim>
 Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
+    : Simulation(c, std::move(particles), nullptr) {}
+
+template <int Dim>
+Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles,
+                            const SimulationState& resume)
+    : Simulation(c, std::move(particles), &resume) {}
+
+template <int Dim>
+Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles,
+                            const SimulationState* resume)
     : params_{c.fluid.density, c.fluid.sound_speed, c.fluid.viscosity,
               c.discretization.xsph_epsilon, c.smoothing_length()},
       limits_(time_step_limits(c)),
@@ -36,25 +46,16 @@ Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles)
       reorder_every_(c.discretization.reorder_every),
       dt_(limits_.dt()) {
   init(c);
-  refresh();
-  update_time_step();
-}
-
-template <int Dim>
-Simulation<Dim>::Simulation(const Case& c, ParticleStore<Dim> particles,
-                            const SimulationState& resume)
-    : params_{c.fluid.density, c.fluid.sound_speed, c.fluid.viscosity,
-              c.discretization.xsph_epsilon, c.smoothing_length()},
-      limits_(time_step_limits(c)),
-      kernel_(c.smoothing_length()),
-      store_(std::move(particles)),
-      reorder_every_(c.discretization.reorder_every),
-      time_(resume.time),
-      dt_(resume.dt),
-      steps_(resume.steps),
-      skin_rebuilds_(resume.skin_rebuilds) {
-  init(c);
-  surface_work_ = resume.surface_work;
+  if (resume == nullptr) {
+    refresh();
+    update_time_step();
+    return;
+  }
+  time_ = resume->time;
+  dt_ = resume->dt;
+  steps_ = resume->steps;
+  skin_rebuilds_ = resume->skin_rebuilds;
+  surface_work_ = resume->surface_work;
   build_lists();
 }
 

@@ -146,6 +146,8 @@ class Simulation {
   double detection_list_radius() const;
   const CellList<Dim>& detection_cells() const { return wide_detection_ ? detection_cells_ : cells_; }
 
+  // `resume`: nullptr for a new run.
+  Simulation(const Case& c, ParticleStore<Dim> particles, const SimulationState* resume);
   void init(const Case& c);
 
   SphParams params_;
