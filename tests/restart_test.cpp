@@ -91,7 +91,11 @@ class Child {
     waited_ = true;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
-  bool running() const { return pid_ > 0 && ::kill(pid_, 0) == 0 && !waited_; }
+  // Whether it has ended, without reaping it (wait() still gives its status).
+  bool exited() const {
+    siginfo_t info{};
+    return waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid_;
+  }
   pid_t pid() const { return pid_; }
 
  private:
@@ -210,9 +214,12 @@ TEST_F(Restart, SecondSignalExitsAtOnceLeavingOnlyWholeFiles) {
   const fs::path run = dir_ / "run";
   Child child("run " + c3 + " --out " + shell_quote(run.string()), dir_ / "log.txt");
   ASSERT_TRUE(wait_for_lines(run / "diagnostics.csv", 4)) << read_file(dir_ / "log.txt");
+  // Two signals sent back to back can merge into one delivery: keep signalling until it is gone.
   child.signal(SIGINT);
-  std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  child.signal(SIGINT);
+  for (int k = 0; k < 1000 && !child.exited(); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    child.signal(SIGINT);
+  }
   EXPECT_EQ(child.wait(), 128 + SIGINT) << read_file(dir_ / "log.txt");
   expect_complete_outputs(run, true);
 }

@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstring>
 #include <system_error>
 #include <utility>
 
@@ -52,6 +54,25 @@ int write_all(int fd, std::string_view bytes, std::size_t* written = nullptr) {
   return 0;
 }
 
+// temporary_in_progress(): the path in a buffer that is never reallocated.
+char g_temporary[4096];
+std::atomic<bool> g_temporary_set{false};
+
+// Publishes the temporary for the duration of one write (nothing if the path does not fit).
+class TemporaryInProgress {
+ public:
+  explicit TemporaryInProgress(const std::filesystem::path& tmp) {
+    const std::string& s = tmp.native();
+    if (s.size() < sizeof g_temporary) {
+      std::memcpy(g_temporary, s.c_str(), s.size() + 1);
+      g_temporary_set.store(true);
+    }
+  }
+  ~TemporaryInProgress() { g_temporary_set.store(false); }
+  TemporaryInProgress(const TemporaryInProgress&) = delete;
+  TemporaryInProgress& operator=(const TemporaryInProgress&) = delete;
+};
+
 std::filesystem::path folder_of(const std::filesystem::path& path) {
   const std::filesystem::path parent = path.parent_path();
   return parent.empty() ? std::filesystem::path(".") : parent;
@@ -70,8 +91,11 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
   return tmp;
 }
 
+const char* temporary_in_progress() { return g_temporary_set.load() ? g_temporary : nullptr; }
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
   const std::filesystem::path tmp = temporary_path_for(path);
+  const TemporaryInProgress published(tmp);
   Descriptor fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
   if (fd.get() < 0) throw IoError(path, errno_text(errno));
 

@@ -28,6 +28,11 @@ class IoError : public std::runtime_error {
 // `path` is then left untouched.
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
 
+// The temporary file write_file_atomically is writing at this moment, or nullptr. Read from a
+// signal handler (a fixed buffer behind an atomic flag, so async-signal-safe) that ends the
+// process at once: it unlinks the temporary first, so not even a temporary is left behind.
+const char* temporary_in_progress();
+
 // The temporary name write_file_atomically uses (exposed so tests can check it is cleaned up).
 std::filesystem::path temporary_path_for(const std::filesystem::path& path);
 

@@ -133,12 +133,15 @@ nlohmann::json fill_json(const Case& c, const FillReport& fill) {
 }
 
 // The first SIGINT / SIGTERM asks the loop to stop after the current step; a second one ends
-// the process at once. Every file under a final name is written whole (atomic_file.hpp), so
-// that exit leaves at most a temporary file behind.
+// the process at once. Every file under a final name is written whole (atomic_file.hpp), and
+// the temporary being written, if any, is unlinked before that exit.
 volatile std::sig_atomic_t g_stop_signal = 0;
 
 extern "C" void on_stop_signal(int signal) {
-  if (g_stop_signal != 0) _exit(128 + signal);
+  if (g_stop_signal != 0) {
+    if (const char* tmp = temporary_in_progress()) ::unlink(tmp);
+    _exit(128 + signal);
+  }
   g_stop_signal = signal;
 }
 
