@@ -3,9 +3,9 @@
 # AddressSanitizer and UndefinedBehaviorSanitizer (GCC, preset asan, build-asan/). Any report
 # (memory error, leak, undefined behaviour, also in a `meniscus` child of the CLI tests) aborts
 # that program, so its test fails. Leaks: only fontconfig's are suppressed (scripts/lsan.supp).
-# Left out, as too slow under the sanitizers (each 2-9 min of the ~20 min the suite would take
-# on 2 cores; the CI budget is 90 min): the long physics runs below, which repeat the time step
-# that the short conservation, surface-force and static-drop tests already run here.
+# Left out, as too slow under the sanitizers (2-9 min each on 2 cores; the CI budget is 90 min,
+# and the suite took 20 min with them, 11 without): the long physics runs below, which repeat
+# the time step that the short conservation, surface-force and static-drop tests run here too.
 #   DropDynamics.ModeTwoFrequency*            one period or more of an oscillating drop, 2D and 3D
 #   DropDynamics.PaperOscillatingDrop798*     one period of the paper's 798-particle drop
 #   DropDynamics.StaticDropHoldsTheLaplacePressure3d
