@@ -1,4 +1,5 @@
 // meniscus run [CASE.toml] [--out DIR] [--set KEY=VALUE ...] [--threads N] [--quiet]
+//              | --resume DIR [--set ...] | --branch CHECKPOINT|DIR --out DIR [--set ...]
 #include <fmt/format.h>
 
 #include <memory>
@@ -16,6 +17,7 @@ void register_run(CLI::App& app, Commands& commands) {
     std::string out = "results";
     std::vector<std::string> overrides;
     std::string resume;
+    std::string branch;
     int threads = 0;
     bool quiet = false;
   };
@@ -31,13 +33,22 @@ void register_run(CLI::App& app, Commands& commands) {
                   "(--set may change time.end, time.max_steps, time.dt_min, domain.* and output.* only)")
       ->excludes(sub->get_option("case"))
       ->excludes(sub->get_option("--out"));
+  sub->add_option("--branch", o->branch,
+                  "Start a new run in --out from a checkpoint file, or from the newest valid checkpoint "
+                  "of a run folder, with the --set changes (any key but dimension, spacing, density "
+                  "and bodies)")
+      ->excludes(sub->get_option("case"))
+      ->excludes(sub->get_option("--resume"))
+      ->needs(sub->get_option("--out"));
   commands.entries.emplace_back(sub, [o]() {
     RunOptions options;
     options.out_dir = o->resume.empty() ? o->out : o->resume;
     options.threads = o->threads;
     options.progress = o->quiet ? ProgressMode::kQuiet : ProgressMode::kAuto;
     RunResult result;
-    if (o->resume.empty()) {
+    if (!o->branch.empty()) {
+      result = branch_run(o->branch, o->overrides, options);
+    } else if (o->resume.empty()) {
       const Case c = o->case_file.empty() ? default_case(o->overrides) : read_case_file(o->case_file, o->overrides);
       result = run_case(c, options);
     } else {

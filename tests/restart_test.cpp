@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -259,6 +260,82 @@ TEST_F(Restart, TimeStepBelowTheFloorStops) {
   const auto fixed = run_meniscus("run " + k2d + " --set time.dt_min=2e-6 --out " + out("fixed"));
   EXPECT_EQ(fixed.exit_code, kExitNumerical) << fixed.output;
   EXPECT_NE(fixed.output.find("at step 0"), std::string::npos) << fixed.output;
+}
+
+// Every regular file under `dir`, by relative path, with its bytes.
+std::map<std::string, std::string> folder_contents(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = read_file(e.path());
+  }
+  return files;
+}
+
+// The step numbers of diagnostics.csv's rows, in order.
+std::vector<long> row_steps(const fs::path& csv) {
+  std::istringstream in(read_file(csv));
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<long> steps;
+  while (std::getline(in, line)) steps.push_back(std::stol(line.substr(0, line.find(','))));
+  return steps;
+}
+
+TEST_F(Restart, BranchChangesTheMethodFromACheckpointAndLeavesTheSourceAlone) {
+  const auto source = run_meniscus("run " + k2d + " --set output.checkpoint_every=2e-4 --set output.checkpoint_keep=10 --out " +
+                                   out("source"));
+  ASSERT_EQ(source.exit_code, kExitOk) << source.output;
+  const auto before = folder_contents(dir_ / "source");
+  const std::string from = out("source") + "/checkpoints/step_000000000160.checkpoint";
+  const auto branch = run_meniscus("run --branch " + from + " --out " + out("branch") +
+                                   " --threads 1 -q --set fluid.surface_tension=1.25 --set discretization.xsph_epsilon=0.25");
+  ASSERT_EQ(branch.exit_code, kExitOk) << branch.output;
+  EXPECT_TRUE(folder_contents(dir_ / "source") == before) << "the source run was changed";
+  expect_complete_outputs(dir_ / "branch", false);
+
+  const auto summary = nlohmann::json::parse(read_file(dir_ / "branch/summary.json"));
+  EXPECT_EQ(summary["status"], "complete");
+  EXPECT_EQ(summary["steps"], 480);
+  EXPECT_EQ(summary["branched_from"]["step"], 160);
+  EXPECT_EQ(summary["branched_from"]["changed"],
+            nlohmann::json::array({"fluid.surface_tension=1.25", "discretization.xsph_epsilon=0.25"}));
+  EXPECT_NE(read_file(dir_ / "branch/case.toml").find("surface_tension = 1.25"), std::string::npos);
+
+  // The source's rows up to the checkpoint, then the branch's own: none lost, none twice.
+  std::istringstream src(read_file(dir_ / "source/diagnostics.csv")), br(read_file(dir_ / "branch/diagnostics.csv"));
+  std::string a, b;
+  std::getline(src, a);
+  std::getline(br, b);
+  EXPECT_EQ(a, b);  // header
+  const auto steps = row_steps(dir_ / "branch/diagnostics.csv");
+  EXPECT_EQ(steps, row_steps(dir_ / "source/diagnostics.csv"));
+  long differing = 0;
+  for (long s : steps) {
+    std::getline(src, a);
+    std::getline(br, b);
+    if (s <= 160) EXPECT_EQ(a, b) << "row of step " << s;
+    differing += a != b;
+  }
+  EXPECT_EQ(differing, 480 - 160) << "every row after the branch point reflects the new settings";
+
+  // The branch's start checkpoint continues it bitwise.
+  fs::copy(dir_ / "branch", dir_ / "again", fs::copy_options::recursive);
+  for (const fs::path& f : checkpoint_files(dir_ / "again/checkpoints")) {
+    if (f.filename() != "step_000000000160.checkpoint") fs::remove(f);
+  }
+  const auto again = run_meniscus("run --resume " + out("again") + " --threads 1 -q");
+  ASSERT_EQ(again.exit_code, kExitOk) << again.output;
+  expect_same_results(dir_ / "branch", dir_ / "again");
+
+  // What made the particles cannot change, and the source folder is not an output folder.
+  const auto spacing = run_meniscus("run --branch " + out("source") + " --out " + out("bad") +
+                                    " -q --set discretization.spacing=1e-4");
+  EXPECT_EQ(spacing.exit_code, kExitBadCase) << spacing.output;
+  EXPECT_NE(spacing.output.find("discretization.spacing: cannot change on --branch"), std::string::npos) << spacing.output;
+  const auto into_source = run_meniscus("run --branch " + out("source") + " --out " + out("source") + " -q");
+  EXPECT_EQ(into_source.exit_code, kExitBadCase) << into_source.output;
+  EXPECT_NE(into_source.output.find("output folder of its own"), std::string::npos) << into_source.output;
+  EXPECT_TRUE(folder_contents(dir_ / "source") == before) << "a refused branch changed the source run";
 }
 
 TEST_F(Restart, BadResumesAreRefused) {

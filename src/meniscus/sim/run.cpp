@@ -17,6 +17,7 @@
 
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/core/version.hpp"
+#include "meniscus/integration/time_step.hpp"
 #include "meniscus/io/atomic_file.hpp"
 #include "meniscus/io/checkpoint_series.hpp"
 #include "meniscus/io/csv_frame_writer.hpp"
@@ -354,6 +355,7 @@ class RunDriver {
     if (!result.completed) summary.extra["error"] = result.error;
     if (!result.checkpoint.empty()) summary.extra["checkpoint"] = fs::relative(result.checkpoint, dir_).string();
     if (resumed_from_ >= 0) summary.extra["resumed_from_step"] = resumed_from_;
+    if (!branched_from_.is_null()) summary.extra["branched_from"] = branched_from_;
     summary.extra["dt"] = sim_.dt();
     summary.extra["dt_limit"] = sim_.limits().binding();
     summary.extra["frames"] = frame_;
@@ -373,6 +375,11 @@ class RunDriver {
   }
 
   void set_resumed_from(long step) { resumed_from_ = step; }
+  // A branch's record, and a checkpoint of its start: --resume on it then needs no source.
+  void start_branch(nlohmann::json from) {
+    branched_from_ = std::move(from);
+    write_checkpoint("branch");
+  }
 
  private:
   void write_diagnostics() { diagnostics_->append(diagnostics_csv_row<Dim>(sim_.diagnostics())); }
@@ -476,6 +483,7 @@ class RunDriver {
   double next_frame_ = 0.0;
   double next_checkpoint_ = 0.0;
   long resumed_from_ = -1;
+  nlohmann::json branched_from_;  // null unless a branch
 };
 
 // summary.json last. A run that stopped short keeps its own message if the summary cannot be
@@ -511,8 +519,15 @@ RunResult run(const Case& c, const RunOptions& options) {
   return result;
 }
 
+// A branch: where it came from and what it changed (summary.json "branched_from").
+struct Branch {
+  std::string checkpoint;
+  std::vector<std::string> changed;
+};
+
 template <int Dim>
-RunResult resume(const Case& c, const FoundCheckpoint& found, const RunOptions& options) {
+RunResult resume(const Case& c, const FoundCheckpoint& found, const RunOptions& options,
+                 const Branch* branch = nullptr) {
   const auto wall_start = Clock::now();
   const Checkpoint& cp = found.checkpoint;
   const std::string source = found.path.string();
@@ -531,7 +546,10 @@ RunResult resume(const Case& c, const FoundCheckpoint& found, const RunOptions& 
     throw CheckpointError(source, std::string("header: ") + e.what());
   }
   ParticleStore<Dim> store = restore_store_fields<Dim>(cp, source, static_cast<int>(c.bodies.size()));
+  // A branch's settings differ from those the checkpoint's step and derived fields came from.
+  if (branch != nullptr && c.time.step_control != "adaptive") state.dt = time_step_limits(c).dt();
   Simulation<Dim> sim(c, std::move(store), state);
+  if (branch != nullptr) sim.refresh();
   make_directory(options.out_dir);
   write_file_atomically(options.out_dir / "case.toml", resolved_case_toml(c));
   std::error_code ec;
@@ -543,6 +561,10 @@ RunResult resume(const Case& c, const FoundCheckpoint& found, const RunOptions& 
     throw CheckpointError(source, std::string("header: ") + e.what());
   }
   driver.set_resumed_from(state.steps);
+  if (branch != nullptr) {
+    driver.start_branch({{"checkpoint", branch->checkpoint}, {"step", state.steps}, {"time", state.time},
+                         {"changed", branch->changed}});
+  }
   RunResult result = driver.loop();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   write_summary_of(driver, result);
@@ -556,33 +578,106 @@ RunResult run_case(const Case& c, const RunOptions& options) {
   return c.dimension == 2 ? run<2>(c, options) : run<3>(c, options);
 }
 
-RunResult resume_run(const std::vector<std::string>& overrides, const RunOptions& options) {
-  if (options.threads > 0) omp_set_num_threads(options.threads);
-  FoundCheckpoint found = newest_valid_checkpoint(options.out_dir / "checkpoints");
-  for (const std::string& refused : found.refused) {
-    std::fprintf(stderr, "meniscus: checkpoint refused, using an older one: %s\n", refused.c_str());
-  }
+namespace {
+
+// The resolved case of a checkpoint, with `overrides` applied.
+Case case_of_checkpoint(const FoundCheckpoint& found, const std::vector<std::string>& overrides) {
   const nlohmann::json& h = found.checkpoint.header;
   const std::string source = found.path.string();
   if (!h.contains("case_toml") || !h["case_toml"].is_string() || !h.contains("dimension") ||
       !h["dimension"].is_number_integer()) {
     throw CheckpointError(source, "header lacks the resolved case");
   }
+  Case c = read_case_text(h["case_toml"].get<std::string>(), source + " (resolved case)", overrides);
+  if (h.contains("case_source") && h["case_source"].is_string()) c.source = h["case_source"].get<std::string>();
+  if (c.dimension != h["dimension"].get<int>()) throw CheckpointError(source, "dimension differs from its case");
+  return c;
+}
+
+std::string key_of(const std::string& override_line) { return override_line.substr(0, override_line.find('=')); }
+
+// Copies the regular files of `from` (not recursively) into `to`, which is created.
+void copy_folder_files(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  if (!fs::is_directory(from, ec)) return;
+  make_directory(to);
+  for (fs::directory_iterator it(from, ec), e; !ec && it != e; it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    std::error_code copy_ec;
+    fs::copy_file(it->path(), to / it->path().filename(), fs::copy_options::overwrite_existing, copy_ec);
+    if (copy_ec) throw IoError(to / it->path().filename(), copy_ec.message(), "copy");
+  }
+}
+
+}  // namespace
+
+RunResult resume_run(const std::vector<std::string>& overrides, const RunOptions& options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  FoundCheckpoint found = newest_valid_checkpoint(options.out_dir / "checkpoints");
+  for (const std::string& refused : found.refused) {
+    std::fprintf(stderr, "meniscus: checkpoint refused, using an older one: %s\n", refused.c_str());
+  }
+  const std::string source = found.path.string();
   for (const std::string& o : overrides) {
-    const std::string key = o.substr(0, o.find('='));
+    const std::string key = key_of(o);
     // The guards may change (to go on past a fault), the physics may not.
     if (key != "time.end" && key != "time.max_steps" && key != "time.dt_min" &&
         !key.starts_with("output.") && !key.starts_with("domain.")) {
       throw CaseError(source, key,
                       "cannot change on --resume: it would change the run being continued (allowed: "
-                      "time.end, time.max_steps, time.dt_min, domain.*, output.*)");
+                      "time.end, time.max_steps, time.dt_min, domain.*, output.*; to change the method "
+                      "from a checkpoint, use --branch)");
     }
   }
-  Case c = read_case_text(h["case_toml"].get<std::string>(), source + " (resolved case)", overrides);
-  if (h.contains("case_source") && h["case_source"].is_string()) c.source = h["case_source"].get<std::string>();
-  if (c.dimension != h["dimension"].get<int>()) throw CheckpointError(source, "dimension differs from its case");
+  const Case c = case_of_checkpoint(found, overrides);
   std::fprintf(stderr, "resuming from %s\n", source.c_str());
   return c.dimension == 2 ? resume<2>(c, found, options) : resume<3>(c, found, options);
+}
+
+RunResult branch_run(const fs::path& source, const std::vector<std::string>& overrides, const RunOptions& options) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  std::error_code ec;
+  FoundCheckpoint found;
+  if (fs::is_directory(source, ec)) {
+    found = newest_valid_checkpoint(source / "checkpoints");
+    for (const std::string& refused : found.refused) {
+      std::fprintf(stderr, "meniscus: checkpoint refused, using an older one: %s\n", refused.c_str());
+    }
+  } else {
+    found.checkpoint = read_checkpoint(source);
+    found.path = source;
+  }
+  const std::string from = found.path.string();
+  // The particles are the checkpoint's: what made them cannot change.
+  for (const std::string& o : overrides) {
+    const std::string key = key_of(o);
+    if (key == "dimension" || key == "discretization.spacing" || key == "fluid.density" || key.starts_with("body")) {
+      throw CaseError(from, key, "cannot change on --branch: the particles (their number, spacing and mass) "
+                                 "are the checkpoint's");
+    }
+  }
+  // The run folder the checkpoint belongs to: DIR/checkpoints/step_N.checkpoint.
+  const fs::path source_dir = found.path.parent_path().parent_path();
+  if (fs::weakly_canonical(source_dir, ec) == fs::weakly_canonical(options.out_dir, ec)) {
+    throw CaseError(from, "--out", "a branch needs an output folder of its own (this one holds the source run)");
+  }
+  const Case c = case_of_checkpoint(found, overrides);
+  make_directory(options.out_dir);
+  clear_previous_outputs(options.out_dir, c.name);
+  // The source's history up to the checkpoint; the resume drops what lies beyond it.
+  for (const char* sub : {"frames", "snapshots"}) copy_folder_files(source_dir / sub, options.out_dir / sub);
+  if (fs::exists(source_dir / "diagnostics.csv", ec)) {
+    fs::copy_file(source_dir / "diagnostics.csv", options.out_dir / "diagnostics.csv",
+                  fs::copy_options::overwrite_existing, ec);
+    if (ec) throw IoError(options.out_dir / "diagnostics.csv", ec.message(), "copy");
+  } else {
+    write_file_atomically(options.out_dir / "diagnostics.csv",
+                          (c.dimension == 2 ? diagnostics_csv_header<2>() : diagnostics_csv_header<3>()) + "\n");
+  }
+  Branch branch{from, {}};
+  for (const std::string& o : overrides) branch.changed.push_back(o);
+  std::fprintf(stderr, "branching from %s into %s\n", from.c_str(), options.out_dir.c_str());
+  return c.dimension == 2 ? resume<2>(c, found, options, &branch) : resume<3>(c, found, options, &branch);
 }
 
 }  // namespace meniscus

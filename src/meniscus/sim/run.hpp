@@ -46,4 +46,15 @@ RunResult run_case(const Case& c, const RunOptions& options);
 // checkpoint verifies.
 RunResult resume_run(const std::vector<std::string>& overrides, const RunOptions& options);
 
+// Starts a new run in options.out_dir from a checkpoint of another run, with `overrides` applied
+// to its resolved case: to try a change of method from the middle of a long run without
+// re-running its start. `source` is a checkpoint file, or a run folder (its newest valid
+// checkpoint). Any key may change except dimension, discretization.spacing, fluid.density and
+// the bodies (the particles are the checkpoint's). The source's diagnostics rows and frames up
+// to the checkpoint are copied, the state is re-evaluated with the new settings (and the fixed
+// time step recomputed), a checkpoint of that start is written, and summary.json records
+// "branched_from". The source folder is only read. CaseError / CheckpointError / IoError.
+RunResult branch_run(const std::filesystem::path& source, const std::vector<std::string>& overrides,
+                     const RunOptions& options);
+
 }  // namespace meniscus
