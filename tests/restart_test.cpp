@@ -288,7 +288,8 @@ TEST_F(Restart, BranchChangesTheMethodFromACheckpointAndLeavesTheSourceAlone) {
   const auto before = folder_contents(dir_ / "source");
   const std::string from = out("source") + "/checkpoints/step_000000000160.checkpoint";
   const auto branch = run_meniscus("run --branch " + from + " --out " + out("branch") +
-                                   " --threads 1 -q --set fluid.surface_tension=1.25 --set discretization.xsph_epsilon=0.25");
+                                   " --threads 1 -q --set fluid.surface_tension=1.25 --set discretization.xsph_epsilon=0.25"
+                                   " --set output.every=5e-5");
   ASSERT_EQ(branch.exit_code, kExitOk) << branch.output;
   EXPECT_TRUE(folder_contents(dir_ / "source") == before) << "the source run was changed";
   expect_complete_outputs(dir_ / "branch", false);
@@ -298,7 +299,13 @@ TEST_F(Restart, BranchChangesTheMethodFromACheckpointAndLeavesTheSourceAlone) {
   EXPECT_EQ(summary["steps"], 480);
   EXPECT_EQ(summary["branched_from"]["step"], 160);
   EXPECT_EQ(summary["branched_from"]["changed"],
-            nlohmann::json::array({"fluid.surface_tension=1.25", "discretization.xsph_epsilon=0.25"}));
+            nlohmann::json::array({"fluid.surface_tension=1.25", "discretization.xsph_epsilon=0.25", "output.every=5e-5"}));
+  // The shorter frame interval from the branch point on: the source's frames 0-1 at 0 and
+  // 1.5e-4 s, then one every 5e-5 s from the checkpoint at 2e-4 s (step 160) to 6e-4 s.
+  const PvdSeries series = PvdSeries::read(dir_ / "branch/square_drop_2d.pvd");
+  ASSERT_EQ(series.entries().size(), 2u + 8u);
+  EXPECT_NEAR(series.entries()[2].time, 2.5e-4, 1e-12);
+  EXPECT_NEAR(series.entries().back().time, 6e-4, 1e-12);
   EXPECT_NE(read_file(dir_ / "branch/case.toml").find("surface_tension = 1.25"), std::string::npos);
 
   // The source's rows up to the checkpoint, then the branch's own: none lost, none twice.

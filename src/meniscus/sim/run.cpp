@@ -251,9 +251,13 @@ class RunDriver {
     frame_ = run.at("frame").get<long>();
     next_frame_ = run.at("next_frame").get<double>();
     next_checkpoint_ = run.at("next_checkpoint").get<double>();
-    // A longer checkpoint interval given on --resume starts from now.
-    if (c_.output.checkpoint_every > 0.0 && !(next_checkpoint_ > sim_.time())) {
-      next_checkpoint_ = sim_.time() + c_.output.checkpoint_every;
+    // Intervals changed on --resume / --branch start from now: a shorter one at once, and
+    // checkpoints turned on in a run that had none. Unchanged ones keep their schedule (the
+    // next time due is never later than now + the interval), so a plain resume is bitwise.
+    next_frame_ = std::min(next_frame_, sim_.time() + c_.output.every);
+    if (c_.output.checkpoint_every > 0.0) {
+      if (!(next_checkpoint_ > sim_.time())) next_checkpoint_ = sim_.time() + c_.output.checkpoint_every;
+      next_checkpoint_ = std::min(next_checkpoint_, sim_.time() + c_.output.checkpoint_every);
     }
     const auto& first = run.at("first");
     first_.mass = first.at("mass").get<double>();
