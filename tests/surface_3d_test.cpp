@@ -524,6 +524,69 @@ TEST(Surface3DFit, ParticleAtItsNeighboursMean) {
   EXPECT_EQ(g.curvature, 0.0);
 }
 
+TEST(Surface3DFit, SurfacePlaneNormal) {
+  std::vector<V3> plane;
+  for (int a = -2; a <= 2; ++a)
+    for (int b = -2; b <= 2; ++b) plane.emplace_back(a, b, 0.3 * a - 0.2 * b);
+  const V3 n = surface_plane_normal(plane, V3(0, 0, 1));
+  EXPECT_LT(angle_deg(n, V3(-0.3, 0.2, 1.0)), 1e-9);
+  EXPECT_LT(angle_deg(surface_plane_normal(plane, V3(0, 0, -1)), V3(0.3, -0.2, -1.0)), 1e-9);
+  const std::vector<V3> line = {V3(0, 0, 0), V3(1, 1, 0), V3(2, 2, 0), V3(3, 3, 0)};
+  EXPECT_EQ(surface_plane_normal(line, V3(0, 0, 1)), V3::Zero());
+  EXPECT_EQ(surface_plane_normal(std::vector<V3>{V3(0, 0, 0), V3(1, 0, 0)}, V3(0, 0, 1)), V3::Zero());
+}
+
+// A surface particle whose neighbours lie to one side (as under the flattened pole of a 3D
+// collision): O' sits beside it and the paper's z' (Eq 24) is tilted 60 degrees from the
+// normal. Measured: curvature 6 % off in the paper frame, 0.2 % in the frame of the surface
+// neighbours' plane. (In the collision, tilts near 90 degrees gave 100/dx.)
+TEST(Surface3DFit, LopsidedNeighboursTiltThePaperFrameNotTheSurfacePlane) {
+  const double h = 1.0, spacing = 0.7, radius = 8.0;
+  auto cap = [&](double x, double y) { return std::sqrt(radius * radius - x * x - y * y) - radius; };
+  ParticleStore<3> s;
+  std::vector<V3> det;
+  auto add = [&](const V3& x, bool surface) {
+    s.add(x, V3::Zero(), 1.0, 1.0, 0);
+    s.surface.back() = surface ? 1 : 0;
+    det.push_back(surface ? V3(x + V3(0, 0, radius)).normalized() : V3::Zero());
+  };
+  add(V3::Zero(), true);  // the particle, at the top of a sphere of radius 8h
+  for (int a = -6; a <= 6; ++a)
+    for (int b = -6; b <= 6; ++b) {
+      const double x = spacing * a, y = spacing * b;
+      if ((a != 0 || b != 0) && x * x + y * y < 3.2 * 3.2) add(V3(x, y, cap(x, y)), true);
+      const double xi = x + 0.35, yi = y + 0.35;  // interior: only on the +x side, just below
+      if (xi > 0.5 && xi * xi + yi * yi < 2.0 * 2.0) add(V3(xi, yi, cap(xi, yi) - 0.1), false);
+    }
+  CellList<3> cells;
+  cells.build(s.position, s.owned, reconstruction_radius(Reconstruction::kPaper, h) * 1.04);
+  InterfaceFitScratch scratch;
+  scratch.reserve(cells.neighbours(0).size());
+  FitParams fp = fit_params(Reconstruction::kPaper, h);
+  // The paper's frame: z' from O' is far from the normal (+z) here.
+  V3 origin = V3::Zero();
+  int count = 0;
+  for (const std::uint32_t j : cells.neighbours(0)) {
+    if (s.position[j].norm() < 2.0 * h) {
+      origin += s.position[j];
+      ++count;
+    }
+  }
+  origin /= count;
+  EXPECT_GT(angle_deg(-origin, V3(0, 0, 1)), 55.0);
+  const InterfaceFit paper = fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
+  fp.surface_plane_frame = true;
+  const InterfaceFit plane = fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
+  const double truth = 2.0 / radius;  // total curvature, positive on a convex surface
+  EXPECT_EQ(plane.status, FitStatus::kOk);
+  EXPECT_LT(std::abs(plane.curvature - truth), 0.01 * truth) << plane.curvature;
+  EXPECT_LT(angle_deg(plane.normal, V3(0, 0, 1)), 0.5);
+  // The paper frame's fit is far off.
+  EXPECT_GT(std::abs(paper.curvature - truth), 10.0 * std::abs(plane.curvature - truth)) << paper.curvature;
+  std::printf("lopsided stencil: z' tilted %.1f deg; curvature paper frame %.4g, surface plane %.4g, truth %.4g\n",
+              angle_deg(-origin, V3(0, 0, 1)), paper.curvature, plane.curvature, truth);
+}
+
 // All surface neighbours on one line: the moment matrix of every basis is singular (or, nearly
 // on a line, hopelessly conditioned). It must be refused, not inverted.
 TEST(Surface3DFit, CollinearNeighboursAreRefused) {

@@ -45,6 +45,7 @@ struct SurfaceParams {
   double detection_radius = 1.0;  // r / h of the coverage circle or sphere
   Reconstruction reconstruction = Reconstruction::kPaper;
   double smoothing_length = 0.0;  // h
+  bool surface_plane_frame = false;  // 3D: fit frame from the surface neighbours' plane, not O'
 };
 
 // Per-particle outcome of the reconstruction, for diagnostics and tests.

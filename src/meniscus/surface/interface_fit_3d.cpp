@@ -1,6 +1,7 @@
 #include "meniscus/surface/interface_fit_3d.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -228,6 +229,22 @@ LocalFrame frame_about(const Vec<3>& z_axis) {
   return f;
 }
 
+Vec<3> surface_plane_normal(std::span<const Vec<3>> points, const Vec<3>& side) {
+  if (points.size() < 3) return Vec<3>::Zero();
+  Vec<3> mean = Vec<3>::Zero();
+  for (const Vec<3>& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Mat<3> covariance = Mat<3>::Zero();
+  for (const Vec<3>& p : points) covariance.noalias() += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat<3>> eigen(covariance);  // eigenvalues ascending
+  if (eigen.info() != Eigen::Success) return Vec<3>::Zero();
+  // A line of points has two near-zero eigenvalues: its plane is undetermined.
+  if (!(eigen.eigenvalues()(1) > 1e-6 * eigen.eigenvalues()(2))) return Vec<3>::Zero();
+  Vec<3> normal = eigen.eigenvectors().col(0);
+  if (normal.dot(side) < 0.0) normal = -normal;
+  return normal;
+}
+
 LocalFrame local_frame(const Vec<3>& particle, const Vec<3>& origin, const Vec<3>& fallback,
                        double h) {
   const Vec<3> z = particle - origin;  // Eq 24
@@ -288,6 +305,21 @@ InterfaceFit fit_interface_3d(std::size_t i, std::span<const Vec<3>> positions,
   const Vec<3> origin = count > 0 ? Vec<3>(sum / static_cast<double>(count)) : xi;
   LocalFrame frame = local_frame(xi, origin, detection_normal[i], h);
   if (!frame.valid) return out;
+  if (params.surface_plane_frame) {
+    // The particle and its surface neighbours of the same face within 2h; the plane's normal
+    // on the side z' (or the coverage direction) points to.
+    std::size_t m = 0;
+    s.local[m++] = xi;
+    for (const std::uint32_t j : neighbours) {
+      if (surface[j] && (positions[j] - xi).squaredNorm() < support2 &&
+          detection_normal[j].dot(detection_normal[i]) > 0.0) {
+        s.local[m++] = positions[j];
+      }
+    }
+    const Vec<3> side = frame.from_detection ? detection_normal[i] : Vec<3>(xi - origin);
+    const Vec<3> normal = surface_plane_normal(std::span<const Vec<3>>(s.local.data(), m), side);
+    if (normal.squaredNorm() > 0.0) frame.axes = frame_about(normal).axes;
+  }
 
   const double reach = std::max(params.support, params.wide_support);
   std::size_t n = 0;

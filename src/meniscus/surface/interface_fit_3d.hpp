@@ -87,6 +87,11 @@ LocalFrame frame_about(const Vec<3>& z_axis);
 LocalFrame local_frame(const Vec<3>& particle, const Vec<3>& origin, const Vec<3>& fallback,
                        double h);
 
+// The unit normal of the least-squares plane through `points` (the eigenvector of the smallest
+// eigenvalue of their covariance), signed to have a non-negative dot product with `side`; zero
+// when the points do not span a plane (fewer than three, or all on a line).
+Vec<3> surface_plane_normal(std::span<const Vec<3>> points, const Vec<3>& side);
+
 struct FitParams {
   double h = 0.0;             // smoothing length
   double support = 0.0;       // R_w: weight support and 3D reach of the fit neighbours, m
@@ -95,6 +100,9 @@ struct FitParams {
   MlsDerivatives derivatives = MlsDerivatives::kFull;
   double min_rcond = 1e-6;
   bool refine_frame = false;  // refit once with z' along the first fit's normal
+  // z' normal to the least-squares plane of the same-face surface neighbours within 2h (on the
+  // particle's side of it), instead of from O' (Eq 24); see surface_plane_normal().
+  bool surface_plane_frame = false;
 };
 
 // The two reconstructions, as measured on the ball layouts (tests/surface_3d_test.cpp):
