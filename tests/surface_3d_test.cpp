@@ -575,8 +575,11 @@ TEST(Surface3DFit, LopsidedNeighboursTiltThePaperFrameNotTheSurfacePlane) {
   origin /= count;
   EXPECT_GT(angle_deg(-origin, V3(0, 0, 1)), 55.0);
   const InterfaceFit paper = fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
-  fp.surface_plane_frame = true;
+  fp.plane_frame_below_cosine = 1.0;
   const InterfaceFit plane = fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
+  fp.plane_frame_below_cosine = plane_frame_below_cosine("guarded");  // z' 60 degrees off: replaced
+  const InterfaceFit guarded = fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
+  EXPECT_EQ(guarded.curvature, plane.curvature);
   const double truth = 2.0 / radius;  // total curvature, positive on a convex surface
   EXPECT_EQ(plane.status, FitStatus::kOk);
   EXPECT_LT(std::abs(plane.curvature - truth), 0.01 * truth) << plane.curvature;

@@ -54,7 +54,7 @@ struct SurfaceCaseParams {
   std::string delta = "spacing";  // spacing (1/dx, Eq 7) | kernel (surface_force.hpp)
   std::string force_spread = "surface";  // surface (Eq 7 on the surface layer) | kernel
   std::int64_t smoothing = 0;          // passes of curvature / normal smoothing along the surface
-  std::string frame = "paper";  // 3D fit frame: paper (z' from O', Eq 24) | surface_plane
+  std::string frame = "paper";  // 3D fit frame: paper (z' from O', Eq 24) | surface_plane | guarded
   friend bool operator==(const SurfaceCaseParams&, const SurfaceCaseParams&) = default;
 };
 

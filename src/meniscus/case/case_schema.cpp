@@ -255,14 +255,15 @@ std::vector<KeySpec> build_schema() {
        .type = T::kString,
        .presence = P::kDefault,
        .default_value = std::string("paper"),
-       .choices = {"paper", "surface_plane"},
+       .choices = {"paper", "surface_plane", "guarded"},
        .description = "3D: the local frame of the MLS fit. paper: z' from O', the centroid of the "
                       "neighbours, to the particle (Eq 24); surface_plane: z' normal to the plane "
                       "of least squares through the particle's surface neighbours of the same "
-                      "face, on the particle's side. Where the neighbours around a surface "
-                      "particle are lopsided (a pole flattened in a collision), O' lies beside it, "
-                      "z' nearly in the surface, and the paper frame's fit gave curvatures of "
-                      "100/dx (docs/validation.md)",
+                      "face, on the particle's side; guarded: the paper's, except where z' is more "
+                      "than 45 degrees from that plane's normal, which is then used. Where the "
+                      "neighbours around a surface particle are lopsided (a pole flattened in a "
+                      "collision), O' lies beside it, z' nearly in the surface, and the paper "
+                      "frame's fit gave curvatures of 100/dx (docs/validation.md)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.frame = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.frame; }});
 

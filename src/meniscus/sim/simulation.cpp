@@ -83,7 +83,7 @@ void Simulation<Dim>::init(const Case& c) {
   if (c.surface.model == "zhang2010") {
     surface_.emplace(SurfaceParams{c.surface.detection_radius,
                                    reconstruction_of(c.surface.reconstruction),
-                                   c.smoothing_length(), c.surface.frame == "surface_plane"});
+                                   c.smoothing_length(), plane_frame_below_cosine(c.surface.frame)});
     wide_detection_ = detection_list_radius() > list_radius() * (1.0 + 1e-12);
     surface_tension_ = c.fluid.surface_tension;
     smoothing_passes_ = static_cast<int>(c.surface.smoothing);

@@ -45,7 +45,9 @@ struct SurfaceParams {
   double detection_radius = 1.0;  // r / h of the coverage circle or sphere
   Reconstruction reconstruction = Reconstruction::kPaper;
   double smoothing_length = 0.0;  // h
-  bool surface_plane_frame = false;  // 3D: fit frame from the surface neighbours' plane, not O'
+  // 3D fit frame: z' normal to the surface neighbours' plane where z' from O' is tilted from
+  // that normal by more than the angle whose cosine this is (1: always; -2: never, the paper's).
+  double plane_frame_below_cosine = -2.0;
 };
 
 // Per-particle outcome of the reconstruction, for diagnostics and tests.
@@ -58,6 +60,12 @@ enum class FitStatus : std::uint8_t {
 // How far the neighbour lists given to detect() and reconstruct() must reach: coverage reaches
 // 2 r, the frame and the 2D stencils the kernel support 2h. The 3D fit reaches further (3h or
 // 4h) but only among surface particles: reconstruct() finds those itself.
+// surface.frame as SurfaceParams::plane_frame_below_cosine: paper -2 (never), surface_plane 1
+// (always), guarded cos 45 degrees.
+inline double plane_frame_below_cosine(const std::string& frame) {
+  return frame == "surface_plane" ? 1.0 : frame == "guarded" ? 0.7071067811865476 : -2.0;
+}
+
 template <int Dim>
 inline double surface_search_radius(const SurfaceParams& p) {
   return std::max(2.0 * p.detection_radius, 2.0) * p.smoothing_length;

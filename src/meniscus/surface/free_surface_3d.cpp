@@ -94,7 +94,7 @@ template <>
 void FreeSurface<3>::reconstruct(ParticleStore<3>& store, const CellList<3>& cells) {
   const double h = params_.smoothing_length;
   FitParams fp = fit_params(params_.reconstruction, h);
-  fp.surface_plane_frame = params_.surface_plane_frame;
+  fp.plane_frame_below_cosine = params_.plane_frame_below_cosine;
   require_radius(cells, 2.0 * h, "reconstruction (local frame)");
   const double needed = reconstruction_radius(params_.reconstruction, h);
   const bool extend = cells.radius() < needed * (1.0 - 1e-12);

@@ -305,7 +305,7 @@ InterfaceFit fit_interface_3d(std::size_t i, std::span<const Vec<3>> positions,
   const Vec<3> origin = count > 0 ? Vec<3>(sum / static_cast<double>(count)) : xi;
   LocalFrame frame = local_frame(xi, origin, detection_normal[i], h);
   if (!frame.valid) return out;
-  if (params.surface_plane_frame) {
+  if (params.plane_frame_below_cosine > -1.5) {
     // The particle and its surface neighbours of the same face within 2h; the plane's normal
     // on the side z' (or the coverage direction) points to.
     std::size_t m = 0;
@@ -318,7 +318,10 @@ InterfaceFit fit_interface_3d(std::size_t i, std::span<const Vec<3>> positions,
     }
     const Vec<3> side = frame.from_detection ? detection_normal[i] : Vec<3>(xi - origin);
     const Vec<3> normal = surface_plane_normal(std::span<const Vec<3>>(s.local.data(), m), side);
-    if (normal.squaredNorm() > 0.0) frame.axes = frame_about(normal).axes;
+    const Vec<3> z = frame.axes.row(2).transpose();
+    if (normal.squaredNorm() > 0.0 && normal.dot(z) < params.plane_frame_below_cosine) {
+      frame.axes = frame_about(normal).axes;
+    }
   }
 
   const double reach = std::max(params.support, params.wide_support);

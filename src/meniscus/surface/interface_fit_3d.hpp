@@ -101,8 +101,9 @@ struct FitParams {
   double min_rcond = 1e-6;
   bool refine_frame = false;  // refit once with z' along the first fit's normal
   // z' normal to the least-squares plane of the same-face surface neighbours within 2h (on the
-  // particle's side of it), instead of from O' (Eq 24); see surface_plane_normal().
-  bool surface_plane_frame = false;
+  // particle's side of it; surface_plane_normal()) instead of from O' (Eq 24), where the cosine
+  // between the two is below this: 1 always, -2 never (the paper's).
+  double plane_frame_below_cosine = -2.0;
 };
 
 // The two reconstructions, as measured on the ball layouts (tests/surface_3d_test.cpp):
