@@ -598,6 +598,15 @@ Case case_of_checkpoint(const FoundCheckpoint& found, const std::vector<std::str
   return c;
 }
 
+// newest_valid_checkpoint, naming on stderr each newer one it refused.
+FoundCheckpoint newest_valid_checkpoint_reported(const fs::path& folder) {
+  FoundCheckpoint found = newest_valid_checkpoint(folder);
+  for (const std::string& refused : found.refused) {
+    std::fprintf(stderr, "meniscus: checkpoint refused, using an older one: %s\n", refused.c_str());
+  }
+  return found;
+}
+
 std::string key_of(const std::string& override_line) { return override_line.substr(0, override_line.find('=')); }
 
 // Copies the regular files of `from` (not recursively) into `to`, which is created.
@@ -617,10 +626,7 @@ void copy_folder_files(const fs::path& from, const fs::path& to) {
 
 RunResult resume_run(const std::vector<std::string>& overrides, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
-  FoundCheckpoint found = newest_valid_checkpoint(options.out_dir / "checkpoints");
-  for (const std::string& refused : found.refused) {
-    std::fprintf(stderr, "meniscus: checkpoint refused, using an older one: %s\n", refused.c_str());
-  }
+  const FoundCheckpoint found = newest_valid_checkpoint_reported(options.out_dir / "checkpoints");
   const std::string source = found.path.string();
   for (const std::string& o : overrides) {
     const std::string key = key_of(o);
@@ -643,10 +649,7 @@ RunResult branch_run(const fs::path& source, const std::vector<std::string>& ove
   std::error_code ec;
   FoundCheckpoint found;
   if (fs::is_directory(source, ec)) {
-    found = newest_valid_checkpoint(source / "checkpoints");
-    for (const std::string& refused : found.refused) {
-      std::fprintf(stderr, "meniscus: checkpoint refused, using an older one: %s\n", refused.c_str());
-    }
+    found = newest_valid_checkpoint_reported(source / "checkpoints");
   } else {
     found.checkpoint = read_checkpoint(source);
     found.path = source;
@@ -678,8 +681,7 @@ RunResult branch_run(const fs::path& source, const std::vector<std::string>& ove
     write_file_atomically(options.out_dir / "diagnostics.csv",
                           (c.dimension == 2 ? diagnostics_csv_header<2>() : diagnostics_csv_header<3>()) + "\n");
   }
-  Branch branch{from, {}};
-  for (const std::string& o : overrides) branch.changed.push_back(o);
+  const Branch branch{from, overrides};
   std::fprintf(stderr, "branching from %s into %s\n", from.c_str(), options.out_dir.c_str());
   return c.dimension == 2 ? resume<2>(c, found, options, &branch) : resume<3>(c, found, options, &branch);
 }
