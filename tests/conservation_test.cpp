@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <functional>
 #include <random>
 
 #include "meniscus/setup/rest_masses.hpp"
@@ -84,10 +85,9 @@ TEST(Conservation, LinearMomentumToRoundOff2D) { expect_linear_momentum_conserve
 TEST(Conservation, LinearMomentumToRoundOff3D) { expect_linear_momentum_conserved<3>(); }
 
 template <int Dim>
-double angular_momentum_drift(double viscosity, double xsph, int steps) {
+double angular_momentum_drift(const std::function<void(Case&)>& setup, int steps) {
   Case c = testing::water_case(Dim);
-  c.fluid.viscosity = viscosity;
-  c.discretization.xsph_epsilon = xsph;
+  setup(c);
   // Rim speed 0.5 m/s: well below c, so the drop stays near its rest density.
   const double radius_in_dx = Dim == 2 ? 10.0 : 5.0;
   const double omega = 0.5 / (radius_in_dx * c.discretization.spacing);
@@ -98,24 +98,56 @@ double angular_momentum_drift(double viscosity, double xsph, int steps) {
   return (end.angular_momentum - start.angular_momentum).norm() / start.angular_momentum.norm();
 }
 
+std::function<void(Case&)> viscous(double viscosity, double xsph) {
+  return [=](Case& c) {
+    c.fluid.viscosity = viscosity;
+    c.discretization.xsph_epsilon = xsph;
+  };
+}
+
 TEST(Conservation, AngularMomentumInviscid2D) {
-  const double drift = angular_momentum_drift<2>(0.0, 0.0, 1000);
+  const double drift = angular_momentum_drift<2>(viscous(0.0, 0.0), 1000);
   std::printf("2D angular momentum drift, mu = 0, eps = 0, 1000 steps: %.2e\n", drift);
   EXPECT_LT(drift, 1e-6);
 }
 TEST(Conservation, AngularMomentumInviscid3D) {
-  const double drift = angular_momentum_drift<3>(0.0, 0.0, 1000);
+  const double drift = angular_momentum_drift<3>(viscous(0.0, 0.0), 1000);
   std::printf("3D angular momentum drift, mu = 0, eps = 0, 1000 steps: %.2e\n", drift);
   EXPECT_LT(drift, 1e-6);
 }
 // Viscosity and XSPH are not central, so angular momentum drifts: measured and reported, with
 // a bound that catches a broken sign or a missing term (rigid rotation has no shear).
 TEST(Conservation, AngularMomentumWithViscosityAndXsphReported) {
-  const double d2 = angular_momentum_drift<2>(1e-3, 0.5, 1000);
-  const double d3 = angular_momentum_drift<3>(1e-3, 0.5, 1000);
+  const double d2 = angular_momentum_drift<2>(viscous(1e-3, 0.5), 1000);
+  const double d3 = angular_momentum_drift<3>(viscous(1e-3, 0.5), 1000);
   std::printf("angular momentum drift, mu = 1e-3, eps = 0.5, 1000 steps: 2D %.2e, 3D %.2e\n", d2, d3);
   EXPECT_LT(d2, 1e-2);
   EXPECT_LT(d3, 1e-2);
+}
+
+// Shifting moves particles without their velocities and so changes the angular momentum; with
+// its correction the spinning drop keeps it as well as with no shifting at all.
+TEST(Conservation, ShiftingKeepsAngularMomentumWithItsCorrection) {
+  for (const int dim : {2, 3}) {
+    const auto drift = [&](double a, const char* correction) {
+      // Detection on (no surface tension), so that the shift is tangential at the surface as
+      // in the cases that use it; no viscosity, no XSPH.
+      const auto setup = [&](Case& c) {
+        c.fluid.viscosity = 0.0;
+        c.discretization.xsph_epsilon = 0.0;
+        c.surface.model = "zhang2010";
+        c.discretization.shifting = a;
+        c.discretization.shifting_correction = correction;
+      };
+      return dim == 2 ? angular_momentum_drift<2>(setup, 200) : angular_momentum_drift<3>(setup, 200);
+    };
+    const double plain = drift(0.01, "none");
+    const double corrected = drift(0.01, "per_piece_angular");
+    std::printf("%dD angular momentum drift over 200 steps: shifting 0.01 %.2e, with its "
+                "correction %.2e\n", dim, plain, corrected);
+    EXPECT_GT(plain, 1e-5);
+    EXPECT_LT(corrected, 1e-12);  // round-off: the pressure forces are central (tests above)
+  }
 }
 
 // Without surface tension there is no energy source. From a rest state (compression energy

@@ -39,6 +39,7 @@ struct DiscretizationParams {
   double density_diffusion = 0.0;  // delta of the delta-SPH density diffusion (0: off)
   double tensile_correction = 0.0;  // epsilon of Monaghan's artificial stress (0: off)
   double shifting = 0.0;          // particle shifting coefficient A (0: off; particle_shifting.hpp)
+  std::string shifting_correction = "none";  // none | per_piece_angular (particle_shifting.hpp)
 
   friend bool operator==(const DiscretizationParams&, const DiscretizationParams&) = default;
 };

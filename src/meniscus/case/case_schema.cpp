@@ -205,6 +205,22 @@ std::vector<KeySpec> build_schema() {
                  const KeyValue& v) { c.discretization.shifting = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.discretization.shifting; }});
 
+  add({.path = "discretization.shifting_correction",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string("none"),
+       .choices = {"none", "per_piece_angular"},
+       .description = "shifting moves particles without their velocities, which changes the "
+                      "angular momentum: per_piece_angular removes each connected piece's gain "
+                      "sum m dr x v by a rigid rotation of its velocities about its centre of "
+                      "mass (angular momentum kept, linear untouched; particle_shifting.hpp); "
+                      "none leaves it",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.discretization.shifting_correction = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue {
+         return c.discretization.shifting_correction;
+       }});
+
   // ---- [surface]
   add({.path = "surface.model",
        .type = T::kString,

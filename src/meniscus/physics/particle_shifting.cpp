@@ -43,9 +43,26 @@ double shift_particles(ParticleStore<Dim>& store, const CellList<Dim>& cells,
   return std::sqrt(largest2);
 }
 
+template <int Dim>
+double remove_shift_rotation(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
+                             const std::vector<Vec<Dim>>& shift, PieceRotation& work) {
+  const auto all = [](std::size_t) { return true; };
+  const auto mass = [&](std::size_t i) { return store.mass[i]; };
+  const auto angular_gain = [&](std::size_t i, const Vec<3>&) {
+    return Vec<3>(store.mass[i] * lift<Dim>(shift[i]).cross(lift<Dim>(store.velocity[i])));
+  };
+  return remove_piece_rotation<Dim>(store.position, store.owned, pieces, all, mass,
+                                    angular_gain, store.velocity, work);
+}
+
 template double shift_particles<2>(ParticleStore<2>&, const CellList<2>&, const CubicSpline<2>&,
                                    double, std::vector<Vec<2>>&);
 template double shift_particles<3>(ParticleStore<3>&, const CellList<3>&, const CubicSpline<3>&,
                                    double, std::vector<Vec<3>>&);
+
+template double remove_shift_rotation<2>(ParticleStore<2>&, const ConnectedPieces&,
+                                         const std::vector<Vec<2>>&, PieceRotation&);
+template double remove_shift_rotation<3>(ParticleStore<3>&, const ConnectedPieces&,
+                                         const std::vector<Vec<3>>&, PieceRotation&);
 
 }  // namespace meniscus

@@ -13,10 +13,13 @@
 // is removed: surface particles and interior particles with surface neighbours move only along
 // the surface (n from the reconstruction; for interior particles the kernel-weighted mean
 // normal of their surface neighbours). Shifting does not change velocities, so linear momentum
-// is unaffected; with the summation density (Eq 1) the density follows the positions.
+// is unaffected (angular momentum is not: see remove_shift_rotation); with the summation
+// density (Eq 1) the density follows the positions.
 #include "meniscus/core/particles.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"
 #include "meniscus/neighbours/cell_list.hpp"
+#include "meniscus/physics/connected_pieces.hpp"
+#include "meniscus/physics/piece_rotation.hpp"
 
 namespace meniscus {
 
@@ -26,5 +29,17 @@ template <int Dim>
 double shift_particles(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                        const CubicSpline<Dim>& kernel, double coefficient,
                        std::vector<Vec<Dim>>& shift);
+
+// The shift's angular momentum ([discretization] shifting_correction = "per_piece_angular").
+// Moving particle i by dr_i with its velocity kept changes its piece's angular momentum by
+//   dL = sum_i m_i dr_i x v_i,
+// which no torque pays for: in the 2D off-centre collision it gained 2.3 % of L0 by 30 ms,
+// against 0.07 % with shifting off (docs/validation.md). dL is removed by a rigid rotation of
+// the piece's velocities about its centre of mass (piece_rotation.hpp, weights m_i): linear
+// momentum unchanged, angular momentum kept to round-off. Call right after shift_particles
+// with its `shift`, the pieces labelled on the lists it used. Returns the largest |dL| removed.
+template <int Dim>
+double remove_shift_rotation(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
+                             const std::vector<Vec<Dim>>& shift, PieceRotation& work);
 
 }  // namespace meniscus

@@ -220,41 +220,6 @@ double surface_force_power(const ParticleStore<Dim>& store, std::vector<double>&
   });
 }
 
-std::uint32_t ConnectedPieces::find(std::uint32_t i) {
-  while (parent_[i] != i) {
-    parent_[i] = parent_[parent_[i]];  // path halving
-    i = parent_[i];
-  }
-  return i;
-}
-
-template <int Dim>
-void ConnectedPieces::label(const CellList<Dim>& cells, std::size_t owned) {
-  parent_.resize(owned);
-  piece_.resize(owned);
-  root_piece_.resize(owned);
-  std::iota(parent_.begin(), parent_.end(), 0u);
-  for (std::size_t i = 0; i < owned; ++i) {
-    for (const std::uint32_t j : cells.neighbours(i)) {
-      if (j >= owned || j < i) continue;  // each owned pair once; ghosts belong to other ranks
-      const std::uint32_t a = find(static_cast<std::uint32_t>(i));
-      const std::uint32_t b = find(j);
-      // The smaller index becomes the root, so a piece's root is its smallest particle index.
-      if (a < b) {
-        parent_[b] = a;
-      } else if (b < a) {
-        parent_[a] = b;
-      }
-    }
-  }
-  count_ = 0;
-  for (std::size_t i = 0; i < owned; ++i) {
-    const std::uint32_t r = find(static_cast<std::uint32_t>(i));
-    if (r == i) root_piece_[i] = static_cast<std::uint32_t>(count_++);
-    piece_[i] = root_piece_[r];
-  }
-}
-
 template <int Dim>
 double remove_net_surface_force(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
                                 std::vector<Vec<Dim>>& net_force,
@@ -281,63 +246,16 @@ double remove_net_surface_force(ParticleStore<Dim>& store, const ConnectedPieces
   return largest;
 }
 
-namespace {
-
-template <int Dim>
-Vec<3> lift(const Vec<Dim>& v) {
-  Vec<3> out = Vec<3>::Zero();
-  out.template head<Dim>() = v;
-  return out;
-}
-
-}  // namespace
-
 template <int Dim>
 double remove_net_surface_torque(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
-                                 PieceRotation& w) {
-  const std::size_t owned = store.owned, count = pieces.count();
-  w.volume.assign(count, 0.0);
-  w.centroid.assign(count, Vec<3>::Zero());
-  w.torque.assign(count, Vec<3>::Zero());
-  w.inertia.assign(count, Mat<3>::Zero());
-  // Serial, as the force correction: sums independent of the thread count.
-  for (std::size_t i = 0; i < owned; ++i) {
-    if (!store.surface[i]) continue;
-    const std::uint32_t p = pieces.piece(i);
-    w.volume[p] += store.volume[i];
-    w.centroid[p] += store.volume[i] * lift<Dim>(store.position[i]);
-  }
-  for (std::size_t p = 0; p < count; ++p) {
-    if (w.volume[p] > 0.0) w.centroid[p] /= w.volume[p];
-  }
-  for (std::size_t i = 0; i < owned; ++i) {
-    if (!store.surface[i]) continue;
-    const std::uint32_t p = pieces.piece(i);
-    const Vec<3> r = lift<Dim>(store.position[i]) - w.centroid[p];
-    w.torque[p] += store.volume[i] * r.cross(lift<Dim>(store.body_force[i]));
-    w.inertia[p] += store.volume[i] * (r.squaredNorm() * Mat<3>::Identity() - r * r.transpose());
-  }
-  double largest = 0.0;
-  std::vector<Vec<3>>& spin = w.torque;  // reused: the rotation rate w of each piece
-  for (std::size_t p = 0; p < count; ++p) {
-    largest = std::max(largest, w.torque[p].norm());
-    if constexpr (Dim == 2) {
-      const double moment = w.inertia[p](2, 2);
-      spin[p] = moment > 0.0 ? Vec<3>(0.0, 0.0, -w.torque[p].z() / moment) : Vec<3>::Zero();
-    } else {
-      // A piece whose surface particles lie on a line has a singular inertia: no torque to take.
-      const Eigen::FullPivLU<Mat<3>> lu(w.inertia[p]);
-      spin[p] = lu.rank() == 3 ? Vec<3>(-lu.solve(w.torque[p])) : Vec<3>::Zero();
-    }
-  }
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < owned; ++i) {
-    if (!store.surface[i]) continue;
-    const std::uint32_t p = pieces.piece(i);
-    const Vec<3> g = spin[p].cross(lift<Dim>(store.position[i]) - w.centroid[p]);
-    store.body_force[i] += g.template head<Dim>();
-  }
-  return largest;
+                                 PieceRotation& work) {
+  const auto on_surface = [&](std::size_t i) { return store.surface[i] != 0; };
+  const auto volume = [&](std::size_t i) { return store.volume[i]; };
+  const auto torque = [&](std::size_t i, const Vec<3>& r) {
+    return Vec<3>(store.volume[i] * r.cross(lift<Dim>(store.body_force[i])));
+  };
+  return remove_piece_rotation<Dim>(store.position, store.owned, pieces, on_surface, volume,
+                                    torque, store.body_force, work);
 }
 
 template void surface_tension_force<2>(ParticleStore<2>&, double, double);
@@ -362,8 +280,6 @@ template double measured_surface_area<3>(const ParticleStore<3>&, const CellList
                                          std::vector<double>&);
 template double surface_force_power<2>(const ParticleStore<2>&, std::vector<double>&);
 template double surface_force_power<3>(const ParticleStore<3>&, std::vector<double>&);
-template void ConnectedPieces::label<2>(const CellList<2>&, std::size_t);
-template void ConnectedPieces::label<3>(const CellList<3>&, std::size_t);
 template double remove_net_surface_force<2>(ParticleStore<2>&, const ConnectedPieces&,
                                             std::vector<Vec<2>>&, std::vector<double>&);
 template double remove_net_surface_force<3>(ParticleStore<3>&, const ConnectedPieces&,

@@ -18,6 +18,8 @@
 
 #include "meniscus/core/particles.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"
+#include "meniscus/physics/connected_pieces.hpp"
+#include "meniscus/physics/piece_rotation.hpp"
 #include "meniscus/neighbours/cell_list.hpp"
 
 namespace meniscus {
@@ -88,25 +90,6 @@ template <int Dim>
 void spread_surface_force(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                           const CubicSpline<Dim>& kernel, std::vector<Vec<Dim>>& shared);
 
-// Connected pieces of fluid: two particles belong to the same piece when they are neighbours
-// in the lists. Union-find over the pairs, run serially so that the labels (the smallest index
-// of each piece) and every per-piece sum are independent of the thread count.
-class ConnectedPieces {
- public:
-  template <int Dim>
-  void label(const CellList<Dim>& cells, std::size_t owned);
-  // Piece of particle i, in [0, count()).
-  std::uint32_t piece(std::size_t i) const { return piece_[i]; }
-  std::size_t count() const { return count_; }
-
- private:
-  std::uint32_t find(std::uint32_t i);
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> piece_;
-  std::vector<std::uint32_t> root_piece_;
-  std::size_t count_ = 0;
-};
-
 // The conservative correction of the paper's force, which is not pairwise: the discrete sum of
 // Eq 7 over a closed surface is not exactly zero, so an isolated drop would accelerate. Each
 // connected piece's net surface force, sum_i V_i f_i with V_i = m_i / rho_i (what the momentum
@@ -124,12 +107,6 @@ double remove_net_surface_force(ParticleStore<Dim>& store, const ConnectedPieces
 // sum_i V_i (x_i - c) x (w x (x_i - c)) = -T (2D: w = -T / sum V_i |x_i - c|^2). It adds no net
 // force (sum V_i (x_i - c) = 0), so linear momentum stays conserved, and the surface force then
 // conserves angular momentum as well. Returns the largest torque removed.
-struct PieceRotation {
-  std::vector<double> volume;
-  std::vector<Vec<3>> centroid;  // 2D uses the first two components
-  std::vector<Vec<3>> torque;    // 2D: z only
-  std::vector<Mat<3>> inertia;   // 2D: (2, 2) only
-};
 template <int Dim>
 double remove_net_surface_torque(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
                                  PieceRotation& work);

@@ -77,6 +77,7 @@ void Simulation<Dim>::init(const Case& c) {
   params_.spacing = c.discretization.spacing;
   params_.corrected_viscous_gradient = c.discretization.viscous_gradient == "corrected";
   shifting_ = c.discretization.shifting;
+  correct_shift_rotation_ = c.discretization.shifting_correction == "per_piece_angular";
   density_next_.resize(store_.size());
   order_.reserve(store_.size());
   shepard_.scheme = c.surface.shepard == "lagged" ? ShepardScheme::kLagged : ShepardScheme::kConverged;
@@ -142,6 +143,13 @@ void Simulation<Dim>::build_lists() {
 }
 
 template <int Dim>
+void Simulation<Dim>::label_pieces() {
+  if (!pieces_stale_) return;
+  pieces_.label(cells_, store_.owned);
+  pieces_stale_ = false;
+}
+
+template <int Dim>
 void Simulation<Dim>::rebuild_neighbours() {
   if (reorder_every_ > 0 && steps_ % reorder_every_ == 0) {
     // Reorder owned particles by cell so that neighbours sit close in memory; ghosts stay last.
@@ -199,10 +207,7 @@ void Simulation<Dim>::evaluate() {
         break;
     }
     if (correct_momentum_) {
-      if (pieces_stale_) {
-        pieces_.label(cells_, store_.owned);
-        pieces_stale_ = false;
-      }
+      label_pieces();
       removed_net_force_ = remove_net_surface_force(store_, pieces_, piece_force_, piece_volume_);
       if (correct_torque_) remove_net_surface_torque(store_, pieces_, piece_rotation_);
     }
@@ -285,6 +290,10 @@ void Simulation<Dim>::step(double until) {
   lists += omp_get_wtime() - t0;
   if (shifting_ > 0.0) {
     shift_particles(store_, cells_, kernel_, shifting_, shift_);
+    if (correct_shift_rotation_) {
+      label_pieces();  // on the lists the shift used
+      remove_shift_rotation(store_, pieces_, shift_, shift_rotation_);
+    }
     t0 = omp_get_wtime();
     build_lists();
     lists += omp_get_wtime() - t0;
@@ -305,7 +314,8 @@ void Simulation<Dim>::step(double until) {
 template <int Dim>
 void Simulation<Dim>::roll_back(const SimulationState& start) {
   // position0 / velocity0 / density0 were permuted with everything else if the lists were
-  // reordered, and shifting moves position only: they are the start of the step.
+  // reordered, and shifting (with its rotation correction) runs after the step: they are the
+  // start of the step.
   const std::size_t owned = store_.owned;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {

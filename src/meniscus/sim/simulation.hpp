@@ -132,6 +132,7 @@ class Simulation {
  private:
   void rebuild_neighbours();
   void build_lists();
+  void label_pieces();  // pieces_ on the current lists, if they changed
   void evaluate();
   void check_finite(const char* stage) const;
   // The first owned particle with a non-finite or out-of-range value, and what is wrong with
@@ -190,6 +191,8 @@ class Simulation {
   std::vector<Vec<Dim>> spread_scratch_;
   double shifting_ = 0.0;
   std::vector<Vec<Dim>> shift_;
+  bool correct_shift_rotation_ = false;  // shifting_correction = "per_piece_angular"
+  PieceRotation shift_rotation_;
   std::vector<double> smooth_curvature_;
   std::vector<Vec<Dim>> smooth_normal_;
   std::vector<std::size_t> order_;
