@@ -291,7 +291,9 @@ void Simulation<Dim>::step(double until) {
   if (shifting_ > 0.0) {
     shift_particles(store_, cells_, kernel_, shifting_, shift_);
     if (correct_shift_rotation_) {
-      label_pieces();  // on the lists the shift used
+      t0 = omp_get_wtime();
+      label_pieces();  // on the lists the shift used; its time counts as the lists'
+      lists += omp_get_wtime() - t0;
       remove_shift_rotation(store_, pieces_, shift_, shift_rotation_);
     }
     t0 = omp_get_wtime();
