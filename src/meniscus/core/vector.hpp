@@ -23,4 +23,13 @@ inline AngularVec<Dim> cross(const Vec<Dim>& a, const Vec<Dim>& b) {
   }
 }
 
+// A 2D vector as a 3D one in the z = 0 plane (3D vectors unchanged), for sums that carry a
+// rotation in both dimensions (piece_rotation.hpp).
+template <int Dim>
+inline Vec<3> lift(const Vec<Dim>& v) {
+  Vec<3> out = Vec<3>::Zero();
+  out.template head<Dim>() = v;
+  return out;
+}
+
 }  // namespace meniscus

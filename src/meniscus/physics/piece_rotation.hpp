@@ -28,13 +28,6 @@ struct PieceRotation {
   std::vector<Mat<3>> inertia;   // 2D: (2, 2) only
 };
 
-template <int Dim>
-Vec<3> lift(const Vec<Dim>& v) {
-  Vec<3> out = Vec<3>::Zero();
-  out.template head<Dim>() = v;
-  return out;
-}
-
 // Returns the largest |Q| removed. Serial sums: independent of the thread count.
 template <int Dim, class Include, class Weight, class Moment>
 double remove_piece_rotation(const std::vector<Vec<Dim>>& position, std::size_t owned,
