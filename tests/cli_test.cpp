@@ -184,7 +184,7 @@ TEST_F(Cli, RunWritesEveryOutput) {
   EXPECT_NE(pvd.str().find("frames/000002.vtu"), std::string::npos);
   EXPECT_NE(pvd.str().find("timestep=\"0.0001"), std::string::npos) << pvd.str();
   const auto csv = lines_of(out / "frames" / "000001.csv");
-  EXPECT_EQ(csv[0], "id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny");
+  EXPECT_EQ(csv[0], "id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny,exposure");
 
   // summary.json carries the required keys; the resolved case reproduces the run.
   std::stringstream summary;

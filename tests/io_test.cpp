@@ -239,7 +239,7 @@ void check_csv_round_trip() {
   EXPECT_EQ(text.back(), '\n');
   const auto rows = split_csv(text);
   ASSERT_EQ(rows.size(), 1 + store.owned);  // ghosts are not written
-  const std::size_t columns = Dim == 2 ? 11 : 14;
+  const std::size_t columns = Dim == 2 ? 12 : 15;
   for (std::size_t i = 0; i < store.owned; ++i) {
     const auto& r = rows[i + 1];
     ASSERT_EQ(r.size(), columns) << "row " << i;
@@ -252,19 +252,20 @@ void check_csv_round_trip() {
     EXPECT_EQ(r[c++], store.surface[i] ? "1" : "0");
     EXPECT_EQ(number(r[c++]), store.curvature[i]);
     for (int d = 0; d < Dim; ++d) EXPECT_EQ(number(r[c++]), store.normal[i][d]);
+    EXPECT_EQ(number(r[c++]), store.exposure[i]);
   }
 }
 
 TEST(CsvFrame, Header2D) {
   const auto text = csv_frame(io_test::random_store<2>(1, 0));
   EXPECT_EQ(text.substr(0, text.find('\n')),
-            "id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny");
+            "id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny,exposure");
 }
 
 TEST(CsvFrame, Header3D) {
   const auto text = csv_frame(io_test::random_store<3>(1, 0));
   EXPECT_EQ(text.substr(0, text.find('\n')),
-            "id,x,y,z,vx,vy,vz,density,pressure,surface,curvature,nx,ny,nz");
+            "id,x,y,z,vx,vy,vz,density,pressure,surface,curvature,nx,ny,nz,exposure");
 }
 
 TEST(CsvFrame, ValuesRoundTripExactly2D) { check_csv_round_trip<2>(); }
@@ -280,7 +281,7 @@ TEST(CsvFrame, SeventeenSignificantDigits) {
 
 TEST(CsvFrame, EmptyStoreIsHeaderOnly) {
   EXPECT_EQ(csv_frame(ParticleStore<3>{}),
-            "id,x,y,z,vx,vy,vz,density,pressure,surface,curvature,nx,ny,nz\n");
+            "id,x,y,z,vx,vy,vz,density,pressure,surface,curvature,nx,ny,nz,exposure\n");
 }
 
 TEST(CsvFrame, WriteIsAtomicAndMatchesDocument) {

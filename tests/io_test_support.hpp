@@ -73,6 +73,7 @@ ParticleStore<Dim> random_store(std::size_t owned, std::size_t ghosts, unsigned 
     s.surface[i] = (i % 3 == 0) ? 1 : 0;
     s.normal[i] = vec().normalized();
     s.curvature[i] = 1e3 * u(rng);
+    s.exposure[i] = u(rng) + 1.0;
     s.id[i] = ghost ? -1 : static_cast<std::int64_t>(1000 + 7 * i);
   }
   return s;

@@ -217,6 +217,47 @@ TEST(Surface2DDetection, IsolatedPairAndFilamentAreAllSurface) {
   }
 }
 
+TEST(Surface2DExposure, OneOnAFlatFaceZeroInsideAndOpeningFromZero) {
+  // store.exposure: the uncovered arc over that of a particle on the flat face of the square
+  // lattice, so exactly 1 along a block's edges (corners more), 0 inside.
+  const int nx = 14, ny = 9;
+  for (const double r : kRadii) {
+    auto store = make_store(square_block(nx, ny, 1.0), 1.0);
+    SurfaceRun run(store, r, 1.0);
+    EXPECT_NEAR(store.exposure[nx * ny - nx / 2], 1.0, 1e-12) << r;  // top edge
+    EXPECT_NEAR(store.exposure[nx * (ny / 2)], 1.0, 1e-12) << r;     // left edge
+    EXPECT_GT(store.exposure[nx * ny - 1], 1.0) << r;                // corner
+    EXPECT_EQ(store.exposure[nx + 1], 0.0) << r;                     // interior
+  }
+  // A particle P at the top of a block, under a row that is complete but for the particle
+  // above P, with the row's halves moved apart by e dx. At r = h = dx the two particles
+  // diagonally above P touch its circle's arcs at the top when e = 0; moving them apart opens a
+  // gap of 2 e radians (to first order), against the flat face's pi / 3: P's exposure starts at
+  // 0 and grows as (6 / pi) e. The force onset (surface_force.hpp) relies on that.
+  std::printf("particle under an opening gap: exposure / e (6 / pi = %.4f)\n", 6.0 / kPi);
+  double previous = 0.0;
+  for (const double e : {0.0, 1e-3, 4e-3, 1.6e-2, 6.4e-2}) {
+    std::vector<V> points = square_block(nx, ny, 1.0);
+    const int p = nx * ny - nx / 2;  // top-edge particle at x = nx / 2
+    for (int i = 0; i < nx; ++i) {
+      if (i == nx / 2) continue;
+      points.emplace_back(i + (i < nx / 2 ? -e : e), ny);
+    }
+    auto store = make_store(points, 1.0);
+    SurfaceRun run(store, 1.0, 1.0);
+    if (e == 0.0) {
+      EXPECT_EQ(store.surface[p], 0) << "touching arcs cover";
+      continue;
+    }
+    ASSERT_EQ(store.surface[p], 1) << e;
+    std::printf("  e = %.4f: exposure %.6f, / e = %.4f\n", e, store.exposure[p],
+                store.exposure[p] / e);
+    EXPECT_GT(store.exposure[p], previous);
+    if (e <= 4e-3) EXPECT_NEAR(store.exposure[p] / e, 6.0 / kPi, 0.01 * 6.0 / kPi) << e;
+    previous = store.exposure[p];
+  }
+}
+
 TEST(Surface2DDetection, VoidRimIsFlagged) {
   // A 21 x 21 block with the 21 particles within 2.6 dx of the centre removed: flagged are the
   // outer layer and the 16 particles that lost an axis neighbour, nothing else. A void is seen

@@ -158,6 +158,52 @@ TEST(Surface3DCoverage, LatticeBlockExactlyOuterLayer) {
   EXPECT_EQ(s.surface[(3 * n + 3) * n + 3], 1) << "below sqrt(3)/2 the interior opens";
 }
 
+TEST(Surface3DCoverage, ExposureIsOneOnAFlatFaceAndOpensFromZero) {
+  // store.exposure: the boundary length of the uncovered set over that of a particle on a flat
+  // face of the cubic lattice: exactly 1 on a block's faces, more on edges and corners, 0 inside.
+  const int n = 8;
+  for (double r : {0.9, 1.0, kRadius, 1.5, 2.0}) {
+    ParticleStore<3> s = lattice_block(n, n, n, 1.0);
+    detect(s, 1.0, r);
+    const auto at = [&](int i, int j, int k) { return static_cast<std::size_t>((i * n + j) * n + k); };
+    EXPECT_NEAR(s.exposure[at(3, 4, n - 1)], 1.0, 1e-9) << r;  // top face
+    EXPECT_NEAR(s.exposure[at(0, 3, 4)], 1.0, 1e-9) << r;      // a side face
+    EXPECT_GT(s.exposure[at(0, 3, n - 1)], 1.0) << r;          // an edge
+    EXPECT_EQ(s.exposure[at(3, 3, 3)], 0.0) << r;              // inside
+  }
+  // A particle P on a block's top face under a layer complete but for the particle above P, the
+  // layer's four particles next to that hole moved radially outward by e dx. At r = h = dx their
+  // caps touch at P's pole when e = 0; moved, they open a small uncovered patch whose boundary
+  // grows in proportion to e.
+  std::printf("3D particle under an opening gap: exposure / e\n");
+  double previous = 0.0, slope = 0.0;
+  for (const double e : {0.0, 1e-3, 2e-3, 4e-3, 1.6e-2}) {
+    ParticleStore<3> s = lattice_block(n, n, n, 1.0);
+    const V3 hole(3, 3, n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const V3 x(i, j, n);
+        if (x == hole) continue;
+        const V3 d = x - hole;
+        s.add(d.norm() == 1.0 ? V3(x + e * d) : x, V3::Zero(), 1.0, 1.0, 0);
+      }
+    }
+    const std::size_t p = (3 * n + 3) * n + n - 1;
+    detect(s, 1.0, 1.0);
+    if (e == 0.0) {
+      EXPECT_EQ(s.surface[p], 0) << "touching caps cover";
+      continue;
+    }
+    ASSERT_EQ(s.surface[p], 1) << e;
+    std::printf("  e = %.4f: exposure %.6f, / e = %.4f\n", e, s.exposure[p], s.exposure[p] / e);
+    EXPECT_GT(s.exposure[p], previous);
+    EXPECT_LT(s.exposure[p], 0.2) << "far below the outer layer's 1";
+    if (e == 1e-3) slope = s.exposure[p] / e;
+    if (e <= 4e-3) EXPECT_NEAR(s.exposure[p] / e, slope, 0.05 * slope) << "linear in e";
+    previous = s.exposure[p];
+  }
+}
+
 struct TruthCount {
   int missed = 0, false_positive = 0, either_flagged = 0, surface = 0, interior = 0;
   double max_angle = 0.0;  // outward direction against the radial one, surface particles

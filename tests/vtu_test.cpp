@@ -128,6 +128,7 @@ void check_round_trip(std::size_t owned, std::size_t ghosts) {
   const std::map<std::string, std::pair<std::string, int>> expected_arrays = {
       {"velocity", {"Float64", 3}}, {"density", {"Float64", 1}},    {"pressure", {"Float64", 1}},
       {"surface", {"UInt8", 1}},    {"normal", {"Float64", 3}},     {"curvature", {"Float64", 1}},
+      {"exposure", {"Float64", 1}},
       {"force", {"Float64", 3}},    {"body_force", {"Float64", 3}}, {"id", {"Int64", 1}},
       {"Points", {"Float64", 3}},   {"connectivity", {"Int64", 1}}, {"offsets", {"Int64", 1}},
       {"types", {"UInt8", 1}}};
@@ -150,6 +151,7 @@ void check_round_trip(std::size_t owned, std::size_t ghosts) {
     EXPECT_EQ(p.arrays.at("density").at<double>(i), store.density[i]);
     EXPECT_EQ(p.arrays.at("pressure").at<double>(i), store.pressure[i]);
     EXPECT_EQ(p.arrays.at("curvature").at<double>(i), store.curvature[i]);
+    EXPECT_EQ(p.arrays.at("exposure").at<double>(i), store.exposure[i]);
     EXPECT_EQ(p.arrays.at("surface").at<std::uint8_t>(i), store.surface[i]);
     EXPECT_EQ(p.arrays.at("id").at<std::int64_t>(i), store.id[i]);
     // One VTK_VERTEX cell per particle.

@@ -54,6 +54,7 @@ struct SurfaceCaseParams {
   double interface_offset = 0.0;  // d / dx of the curvature offset (surface_force.hpp)
   std::string delta = "spacing";  // spacing (1/dx, Eq 7) | kernel (surface_force.hpp)
   std::string force_spread = "surface";  // surface (Eq 7 on the surface layer) | kernel
+  double force_onset = 0.0;  // exposure over which Eq 7 ramps in (0: at once; surface_force.hpp)
   std::int64_t smoothing = 0;          // passes of curvature / normal smoothing along the surface
   std::string frame = "paper";  // 3D fit frame: paper (z' from O', Eq 24) | surface_plane | guarded
   friend bool operator==(const SurfaceCaseParams&, const SurfaceCaseParams&) = default;

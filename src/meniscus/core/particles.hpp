@@ -62,6 +62,9 @@ struct ParticleStore {
   std::vector<std::uint8_t> surface;
   std::vector<V> normal;          // outward unit normal
   std::vector<double> curvature;  // signed total curvature, 1/m
+  // How uncovered a surface particle is, against one on a flat face of a lattice (detection;
+  // free_surface.hpp); 0 inside.
+  std::vector<double> exposure;
 
   // Identity that survives reordering, and the body each particle was created in.
   std::vector<std::int64_t> id;
@@ -137,6 +140,7 @@ struct ParticleStore {
     f("surface", s.surface);
     f("normal", s.normal);
     f("curvature", s.curvature);
+    f("exposure", s.exposure);
     f("id", s.id);
     f("body", s.body);
   }

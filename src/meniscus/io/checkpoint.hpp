@@ -22,7 +22,8 @@
 
 namespace meniscus {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+// 2: the particle store gained `exposure` (free-surface detection).
+inline constexpr std::uint32_t kCheckpointFormat = 2;
 inline constexpr std::string_view kCheckpointMagic = "MENISCUS-CHECKPOINT\n";
 
 // A checkpoint that cannot be used: names the file and the reason.

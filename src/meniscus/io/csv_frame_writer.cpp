@@ -20,13 +20,13 @@ template <int Dim>
 std::string csv_frame(const ParticleStore<Dim>& store) {
   fmt::memory_buffer out;
   // About 20 characters per number: one reservation for the whole frame.
-  out.reserve(64 + store.owned * (4 * Dim + 6) * 20);
+  out.reserve(72 + store.owned * (4 * Dim + 7) * 20);
   if constexpr (Dim == 2) {
     fmt::format_to(std::back_inserter(out),
-                   "id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny\n");
+                   "id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny,exposure\n");
   } else {
     fmt::format_to(std::back_inserter(out),
-                   "id,x,y,z,vx,vy,vz,density,pressure,surface,curvature,nx,ny,nz\n");
+                   "id,x,y,z,vx,vy,vz,density,pressure,surface,curvature,nx,ny,nz,exposure\n");
   }
   for (std::size_t i = 0; i < store.owned; ++i) {
     fmt::format_to(std::back_inserter(out), "{}", store.id[i]);
@@ -35,6 +35,7 @@ std::string csv_frame(const ParticleStore<Dim>& store) {
     fmt::format_to(std::back_inserter(out), ",{:.17g},{:.17g},{},{:.17g}", store.density[i],
                    store.pressure[i], static_cast<unsigned>(store.surface[i]), store.curvature[i]);
     append_vec<Dim>(out, store.normal[i]);
+    fmt::format_to(std::back_inserter(out), ",{:.17g}", store.exposure[i]);
     out.push_back('\n');
   }
   return fmt::to_string(out);

@@ -2,8 +2,8 @@
 // Plain-text frames for scripts (pandas, numpy.loadtxt): one owned particle per row, numbers
 // with 17 significant digits so a double read back is the double written.
 //
-// Header, 2D: id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny
-//         3D: id,x,y,z,vx,vy,vz,density,pressure,surface,curvature,nx,ny,nz
+// Header, 2D: id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny,exposure
+//         3D: id,x,y,z,vx,vy,vz,density,pressure,surface,curvature,nx,ny,nz,exposure
 #include <filesystem>
 #include <string>
 

@@ -111,6 +111,7 @@ constexpr ArraySpec kPointData[] = {
     {"velocity", Scalar::kFloat64, 3}, {"density", Scalar::kFloat64, 1},
     {"pressure", Scalar::kFloat64, 1}, {"surface", Scalar::kUInt8, 1},
     {"normal", Scalar::kFloat64, 3},   {"curvature", Scalar::kFloat64, 1},
+    {"exposure", Scalar::kFloat64, 1},
     {"force", Scalar::kFloat64, 3},    {"body_force", Scalar::kFloat64, 3},
     {"id", Scalar::kInt64, 1},
 };
@@ -187,6 +188,7 @@ std::string vtu_document(const ParticleStore<Dim>& store, const FrameInfo& info)
   put_scalar_array(c, store.surface, n);
   put_vec3_array<Dim>(c, n, [&](std::size_t i) { return store.normal[i]; });
   put_scalar_array(c, store.curvature, n);
+  put_scalar_array(c, store.exposure, n);
   // Newton's second law per particle: the net force the solver applied, in N.
   put_vec3_array<Dim>(
       c, n, [&](std::size_t i) -> Vec<Dim> { return store.mass[i] * store.acceleration[i]; });

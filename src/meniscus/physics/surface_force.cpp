@@ -10,15 +10,18 @@
 namespace meniscus {
 
 template <int Dim>
-void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing) {
+void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing,
+                           double onset) {
   const std::size_t owned = store.owned;
   const double patch = std::pow(spacing, Dim - 1);  // interface area per surface particle
   const double scale = -surface_tension * patch;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
-    store.body_force[i] = store.surface[i]
-                              ? Vec<Dim>(scale / store.volume[i] * store.curvature[i] * store.normal[i])
-                              : Vec<Dim>::Zero();
+    const double w = onset_weight(store.exposure[i], onset);
+    store.body_force[i] =
+        store.surface[i]
+            ? Vec<Dim>(w * scale / store.volume[i] * store.curvature[i] * store.normal[i])
+            : Vec<Dim>::Zero();
   }
 }
 
@@ -70,7 +73,8 @@ void spread_surface_force(ParticleStore<Dim>& store, const CellList<Dim>& cells,
 
 template <int Dim>
 void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                        const CubicSpline<Dim>& kernel, double surface_tension) {
+                                        const CubicSpline<Dim>& kernel, double surface_tension,
+                                        double onset) {
   const std::size_t owned = store.owned;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
@@ -83,7 +87,8 @@ void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellLis
       const Vec<Dim> x_ij = store.position[i] - store.position[j];
       grad += (store.volume[j] * kernel.derivative_over_r(x_ij.norm())) * x_ij;
     }
-    const double delta = std::max(0.0, 2.0 * store.normal[i].dot(grad));
+    const double delta = std::max(0.0, 2.0 * store.normal[i].dot(grad)) *
+                         onset_weight(store.exposure[i], onset);
     store.body_force[i] = (-surface_tension * delta * store.curvature[i]) * store.normal[i];
   }
 }
@@ -137,27 +142,33 @@ class SpacingFromSurfaceDensity {
 template <int Dim>
 class MeasuredPatch {
  public:
-  explicit MeasuredPatch(double smoothing_length)
-      : h_(smoothing_length),
+  MeasuredPatch(double smoothing_length, double onset)
+      : onset_(onset),
+        h_(smoothing_length),
         kernel_(smoothing_length),
         support2_(kernel_.support_radius() * kernel_.support_radius()),
         w0_(kernel_.value(0.0)),
         h_power_(std::pow(smoothing_length, Dim - 1)) {}
 
+  // The patch times the particle's onset weight: its share of the interface.
   double operator()(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
                     std::size_t i) const {
     static const SpacingFromSurfaceDensity<Dim> calibration;
     const Vec<Dim>& ni = store.normal[i];
-    double density = w0_;  // surface particles per unit area around i
+    const double wi = onset_weight(store.exposure[i], onset_);
+    double density = wi * w0_;  // surface particles per unit area around i, weighted
     for (const std::uint32_t j : cells.neighbours(i)) {
       if (!store.surface[j] || ni.dot(store.normal[j]) <= 0.0) continue;
       const double r2 = (store.position[i] - store.position[j]).squaredNorm();
-      if (r2 < support2_) density += kernel_.value(std::sqrt(r2));
+      if (r2 < support2_) {
+        density += onset_weight(store.exposure[j], onset_) * kernel_.value(std::sqrt(r2));
+      }
     }
-    return std::pow(calibration.spacing(density * h_power_) * h_, Dim - 1);
+    return wi * std::pow(calibration.spacing(density * h_power_) * h_, Dim - 1);
   }
 
  private:
+  double onset_;
   double h_;
   CubicSpline<Dim - 1> kernel_;
   double support2_, w0_, h_power_;
@@ -167,8 +178,9 @@ class MeasuredPatch {
 
 template <int Dim>
 void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                          double smoothing_length, double surface_tension) {
-  const MeasuredPatch<Dim> patch_of(smoothing_length);
+                                          double smoothing_length, double surface_tension,
+                                          double onset) {
+  const MeasuredPatch<Dim> patch_of(smoothing_length, onset);
   const std::size_t owned = store.owned;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
@@ -206,8 +218,9 @@ double ordered_sum(std::size_t owned, std::vector<double>& partial, const Term& 
 
 template <int Dim>
 double measured_surface_area(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                             double smoothing_length, std::vector<double>& scratch) {
-  const MeasuredPatch<Dim> patch_of(smoothing_length);
+                             double smoothing_length, std::vector<double>& scratch,
+                             double onset) {
+  const MeasuredPatch<Dim> patch_of(smoothing_length, onset);
   return ordered_sum(store.owned, scratch, [&](std::size_t i) {
     return store.surface[i] ? patch_of(store, cells, i) : 0.0;
   });
@@ -258,16 +271,16 @@ double remove_net_surface_torque(ParticleStore<Dim>& store, const ConnectedPiece
                                     torque, store.body_force, work);
 }
 
-template void surface_tension_force<2>(ParticleStore<2>&, double, double);
-template void surface_tension_force<3>(ParticleStore<3>&, double, double);
+template void surface_tension_force<2>(ParticleStore<2>&, double, double, double);
+template void surface_tension_force<3>(ParticleStore<3>&, double, double, double);
 template void surface_tension_force_kernel_delta<2>(ParticleStore<2>&, const CellList<2>&,
-                                                    const CubicSpline<2>&, double);
+                                                    const CubicSpline<2>&, double, double);
 template void surface_tension_force_kernel_delta<3>(ParticleStore<3>&, const CellList<3>&,
-                                                    const CubicSpline<3>&, double);
+                                                    const CubicSpline<3>&, double, double);
 template void surface_tension_force_measured_patch<2>(ParticleStore<2>&, const CellList<2>&,
-                                                      double, double);
+                                                      double, double, double);
 template void surface_tension_force_measured_patch<3>(ParticleStore<3>&, const CellList<3>&,
-                                                      double, double);
+                                                      double, double, double);
 template void offset_curvature_to_interface<2>(ParticleStore<2>&, double);
 template void offset_curvature_to_interface<3>(ParticleStore<3>&, double);
 template void spread_surface_force<2>(ParticleStore<2>&, const CellList<2>&,
@@ -275,9 +288,9 @@ template void spread_surface_force<2>(ParticleStore<2>&, const CellList<2>&,
 template void spread_surface_force<3>(ParticleStore<3>&, const CellList<3>&,
                                       const CubicSpline<3>&, std::vector<Vec<3>>&);
 template double measured_surface_area<2>(const ParticleStore<2>&, const CellList<2>&, double,
-                                         std::vector<double>&);
+                                         std::vector<double>&, double);
 template double measured_surface_area<3>(const ParticleStore<3>&, const CellList<3>&, double,
-                                         std::vector<double>&);
+                                         std::vector<double>&, double);
 template double surface_force_power<2>(const ParticleStore<2>&, std::vector<double>&);
 template double surface_force_power<3>(const ParticleStore<3>&, std::vector<double>&);
 template double remove_net_surface_force<2>(ParticleStore<2>&, const ConnectedPieces&,

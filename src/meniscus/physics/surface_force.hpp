@@ -13,6 +13,7 @@
 //   f_i = -sigma kappa_i n_i dx^(dim-1) / V_i,
 // which is Eq 7 exactly when V_i = dx^dim (the lattice fill) and gives the Laplace pressure
 // sigma kappa whatever the masses.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +24,16 @@
 #include "meniscus/neighbours/cell_list.hpp"
 
 namespace meniscus {
+
+// The share of Eq 7 a surface particle of exposure e (store.exposure) carries with
+// [surface] force_onset = e0 > 0: min(1, e / e0). A particle becomes surface when a gap opens
+// above it, with an exposure that grows from 0, so the force then grows in with the gap instead
+// of switching on at full strength in one step (the kick of docs/validation.md, 3D drop).
+// The outer layer of a drop has e about 1 and keeps its full force for e0 below that. e0 = 0
+// (the default) is the paper's: every surface particle carries Eq 7 in full.
+inline double onset_weight(double exposure, double onset) {
+  return onset > 0.0 ? std::min(1.0, exposure / onset) : 1.0;
+}
 
 // The fit passes through the outer layer of particles, but the fluid those particles stand for
 // reaches about half a spacing further out ([surface] interface_offset = d / dx, 0 the paper's).
@@ -35,8 +46,10 @@ void offset_curvature_to_interface(ParticleStore<Dim>& store, double offset);
 
 // Writes store.body_force for the owned particles: Eq 7 on surface particles, zero elsewhere.
 // Reads store.volume (set by the density stage).
+// Each function that writes Eq 7 scales it by onset_weight(store.exposure[i], onset).
 template <int Dim>
-void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing);
+void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing,
+                           double onset = 0.0);
 
 // Eq 7 with the delta function the scheme itself implies ([surface] delta = "kernel"). A
 // surface particle in fluid of pressure p is pushed outward by the symmetric pressure term of
@@ -47,7 +60,8 @@ void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, do
 //   f_i = -sigma kappa_i n_i 2 G_i.
 template <int Dim>
 void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                        const CubicSpline<Dim>& kernel, double surface_tension);
+                                        const CubicSpline<Dim>& kernel, double surface_tension,
+                                        double onset = 0.0);
 
 // Eq 7 with the interface patch each surface particle carries measured instead of assumed
 // ([surface] delta = "patch"): the number density of surface particles around i,
@@ -58,9 +72,13 @@ void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellLis
 // stretched and its particles spread apart, each carries the larger patch, so the force per
 // unit area stays sigma kappa:
 //   f_i = -sigma kappa_i n_i s_i^(dim-1) / V_i.
+// With a force onset, each particle counts in the density by its weight w_j, and carries
+// w_i s_i^(dim-1): a particle coming up into the surface takes its share of the area as its
+// weight grows, and its neighbours give it up as continuously.
 template <int Dim>
 void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                          double smoothing_length, double surface_tension);
+                                          double smoothing_length, double surface_tension,
+                                          double onset = 0.0);
 
 // The interface area sum_i s_i^(dim-1) over the surface particles, with the patch of
 // surface_tension_force_measured_patch (m^2 in 3D, m in 2D). Needs the normals of the last
@@ -68,7 +86,8 @@ void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellL
 // `scratch` holds block sums (the total does not depend on the thread count).
 template <int Dim>
 double measured_surface_area(const ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                             double smoothing_length, std::vector<double>& scratch);
+                             double smoothing_length, std::vector<double>& scratch,
+                             double onset = 0.0);
 
 // The power of the surface force, sum_i V_i f_i . v_i (W in 3D, W/m in 2D), with f_i in
 // store.body_force: integrated over a run it should match minus the change of sigma times the

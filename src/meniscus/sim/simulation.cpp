@@ -84,7 +84,9 @@ void Simulation<Dim>::init(const Case& c) {
   if (c.surface.model == "zhang2010") {
     surface_.emplace(SurfaceParams{c.surface.detection_radius,
                                    reconstruction_of(c.surface.reconstruction),
-                                   c.smoothing_length(), plane_frame_below_cosine(c.surface.frame)});
+                                   c.smoothing_length(), plane_frame_below_cosine(c.surface.frame),
+                                   c.discretization.spacing});
+    force_onset_ = c.surface.force_onset;
     wide_detection_ = detection_list_radius() > list_radius() * (1.0 + 1e-12);
     surface_tension_ = c.fluid.surface_tension;
     smoothing_passes_ = static_cast<int>(c.surface.smoothing);
@@ -196,14 +198,14 @@ void Simulation<Dim>::evaluate() {
   if (surface_ && surface_tension_ > 0.0) {
     switch (delta_) {
       case SurfaceDelta::kKernel:
-        surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_);
+        surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_, force_onset_);
         break;
       case SurfaceDelta::kPatch:
         surface_tension_force_measured_patch(store_, cells_, kernel_.smoothing_length(),
-                                             surface_tension_);
+                                             surface_tension_, force_onset_);
         break;
       case SurfaceDelta::kSpacing:
-        surface_tension_force(store_, surface_tension_, params_.spacing);  // Eq 7
+        surface_tension_force(store_, surface_tension_, params_.spacing, force_onset_);  // Eq 7
         break;
     }
     if (correct_momentum_) {
@@ -391,7 +393,8 @@ Diagnostics<Dim> Simulation<Dim>::diagnostics() {
     d.surface_work = surface_work_;
     d.surface_energy =
         surface_tension_ *
-        measured_surface_area(store_, cells_, kernel_.smoothing_length(), energy_sums_);
+        measured_surface_area(store_, cells_, kernel_.smoothing_length(), energy_sums_,
+                              force_onset_);
   }
   return d;
 }

@@ -188,6 +188,7 @@ class Simulation {
   // [surface] delta: which of Eq 7's delta functions (surface_force.hpp).
   enum class SurfaceDelta { kSpacing, kKernel, kPatch } delta_ = SurfaceDelta::kSpacing;
   double interface_offset_ = 0.0;  // m, [surface] interface_offset times dx
+  double force_onset_ = 0.0;       // [surface] force_onset (surface_force.hpp)
   std::vector<Vec<Dim>> spread_scratch_;
   double shifting_ = 0.0;
   std::vector<Vec<Dim>> shift_;

@@ -23,6 +23,7 @@ ArcCoverage sweep_arcs(std::span<Arc> arcs, double tolerance) {
   ArcCoverage result;
   if (arcs.empty()) {
     result.gap_width = kTwoPi;
+    result.gap_total = kTwoPi;
     return result;
   }
   std::sort(arcs.begin(), arcs.end(), [](const Arc& a, const Arc& b) {
@@ -36,6 +37,7 @@ ArcCoverage sweep_arcs(std::span<Arc> arcs, double tolerance) {
   reach -= kTwoPi;
   for (const Arc& a : arcs) {
     const double gap = a.begin - reach;
+    if (gap > tolerance) result.gap_total += gap;
     if (gap > tolerance && gap > result.gap_width) {
       result.gap_width = gap;
       result.gap_middle = 0.5 * (a.begin + reach);

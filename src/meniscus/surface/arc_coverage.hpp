@@ -37,6 +37,7 @@ struct ArcCoverage {
   bool has_direction = false;  // false only when there was no arc at all
   double gap_width = 0.0;      // widest uncovered arc (2 pi with no arc, 0 when covered)
   double gap_middle = 0.0;     // its mid-angle in [0, 2 pi): an outward direction
+  double gap_total = 0.0;      // all uncovered arcs together: how exposed the particle is
 };
 
 // The arc of i's circle covered by the circle of a neighbour at `offset` = x_j - x_i.

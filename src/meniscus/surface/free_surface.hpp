@@ -48,6 +48,8 @@ struct SurfaceParams {
   // 3D fit frame: z' normal to the surface neighbours' plane where z' from O' is tilted from
   // that normal by more than the angle whose cosine this is (1: always; -2: never, the paper's).
   double plane_frame_below_cosine = -2.0;
+  // Lattice spacing dx of the exposure's reference face (0: h).
+  double spacing = 0.0;
 };
 
 // Per-particle outcome of the reconstruction, for diagnostics and tests.
@@ -86,8 +88,18 @@ class FreeSurface {
   // Sets store.surface[i] (1 on the surface, 0 inside) for the owned particles, from the
   // neighbour lists (which must reach at least 2 r). Also stores a first outward direction per
   // surface particle (2D: the middle of the widest uncovered arc; 3D: the mean direction of the
-  // uncovered rim points) in store.normal, used where the fit fails.
+  // uncovered rim points) in store.normal, used where the fit fails, and its exposure in
+  // store.exposure: the total uncovered arc (2D) or the length of the uncovered set's boundary
+  // on the sphere (3D), over the same for a particle on a flat face of the square / cubic
+  // lattice of spacing dx. It is about 1 on a drop's outer layer and grows from 0 as a gap
+  // opens above a particle, so it tells a particle just uncovered from the outer layer. A
+  // particle with no neighbour within 2 r counts the whole circle (2D) or a great circle (3D);
+  // interior particles get 0.
   void detect(ParticleStore<Dim>& store, const CellList<Dim>& cells);
+
+  // The exposure measure (not normalised) of a particle on a flat face of the lattice: the
+  // reference of store.exposure.
+  double flat_face_exposure() const { return flat_face_exposure_; }
 
   // For every owned particle with store.surface set: store.normal (outward unit normal) and
   // store.curvature (signed total curvature, 1/m; 1/R on a circle of radius R, 2/R on a sphere).
@@ -102,6 +114,7 @@ class FreeSurface {
  private:
   SurfaceParams params_;
   std::unique_ptr<SurfaceWorkspace<Dim>> work_;
+  double flat_face_exposure_ = 1.0;
 };
 
 // Each dimension defines its members in its own file (free_surface_2d.cpp, free_surface_3d.cpp).

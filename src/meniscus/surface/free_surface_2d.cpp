@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -59,6 +60,22 @@ void check_reach(const CellList<2>& cells, const ParticleStore<2>& store, double
   }
 }
 
+// store.exposure's reference: the uncovered arc of a particle in the top row of a square
+// lattice of spacing dx filling y <= 0.
+double flat_face_arc(double radius, double spacing) {
+  std::vector<Vec<2>> points{Vec<2>::Zero()};
+  const int reach = static_cast<int>(std::ceil(2.0 * radius / spacing));
+  for (int a = -reach; a <= reach; ++a) {
+    for (int b = -reach; b <= 0; ++b) {
+      if (a != 0 || b != 0) points.emplace_back(a * spacing, b * spacing);
+    }
+  }
+  std::vector<std::uint32_t> row(points.size() - 1);
+  for (std::size_t k = 0; k < row.size(); ++k) row[k] = static_cast<std::uint32_t>(k + 1);
+  std::vector<Arc> arcs;
+  return particle_coverage(points, 0, row, radius, arcs).gap_total;
+}
+
 }  // namespace
 
 template <>
@@ -70,6 +87,8 @@ FreeSurface<2>::FreeSurface(const SurfaceParams& params)
   if (!(params.detection_radius > 0.0)) {
     throw std::invalid_argument("free surface: detection_radius must be positive");
   }
+  const double spacing = params.spacing > 0.0 ? params.spacing : params.smoothing_length;
+  flat_face_exposure_ = flat_face_arc(params.detection_radius * params.smoothing_length, spacing);
 }
 
 template <>
@@ -77,12 +96,15 @@ FreeSurface<2>::~FreeSurface() = default;
 
 template <>
 FreeSurface<2>::FreeSurface(FreeSurface&& other) noexcept
-    : params_(other.params_), work_(std::move(other.work_)) {}
+    : params_(other.params_),
+      work_(std::move(other.work_)),
+      flat_face_exposure_(other.flat_face_exposure_) {}
 
 template <>
 FreeSurface<2>& FreeSurface<2>::operator=(FreeSurface&& other) noexcept {
   params_ = other.params_;
   work_ = std::move(other.work_);
+  flat_face_exposure_ = other.flat_face_exposure_;
   return *this;
 }
 
@@ -101,6 +123,7 @@ void FreeSurface<2>::detect(ParticleStore<2>& store, const CellList<2>& cells) {
       const auto i = static_cast<std::size_t>(k);
       const ArcCoverage c = particle_coverage(positions, i, cells.neighbours(i), r, arcs);
       store.surface[i] = c.covered ? 0 : 1;
+      store.exposure[i] = c.covered ? 0.0 : c.gap_total / flat_face_exposure_;
       // The middle of the widest uncovered arc: the fallback normal of the reconstruction.
       store.normal[i] = !c.covered && c.has_direction ? direction_of(c.gap_middle) : Vec<2>::Zero();
     }

@@ -11,9 +11,11 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "meniscus/surface/far_surface_neighbours.hpp"
 #include "meniscus/surface/free_surface.hpp"
@@ -49,6 +51,30 @@ void require_radius(const CellList<3>& cells, double needed, const char* what) {
   }
 }
 
+// With no neighbour within 2 r the uncovered set (the whole sphere) has no boundary; such a
+// particle counts a great circle, the boundary of a half-uncovered sphere.
+constexpr double kIsolatedRim = 6.283185307179586;
+
+// store.exposure's reference: the boundary length of the uncovered set of a particle in the
+// top layer of a cubic lattice of spacing dx filling z <= 0.
+double flat_face_rim(double radius, double spacing) {
+  std::vector<Vec<3>> points{Vec<3>::Zero()};
+  const int reach = static_cast<int>(std::ceil(2.0 * radius / spacing));
+  for (int a = -reach; a <= reach; ++a) {
+    for (int b = -reach; b <= reach; ++b) {
+      for (int c = -reach; c <= 0; ++c) {
+        if (a != 0 || b != 0 || c != 0) points.emplace_back(a * spacing, b * spacing, c * spacing);
+      }
+    }
+  }
+  std::vector<std::uint32_t> row(points.size() - 1);
+  for (std::size_t k = 0; k < row.size(); ++k) row[k] = static_cast<std::uint32_t>(k + 1);
+  SphereCoverageScratch scratch;
+  scratch.reserve(row.size());
+  const CoverageResult c = sphere_coverage(points[0], row, points, radius, scratch);
+  return c.caps == 0 ? kIsolatedRim : c.rim_length;
+}
+
 }  // namespace
 
 template <>
@@ -60,6 +86,8 @@ FreeSurface<3>::FreeSurface(const SurfaceParams& params)
   if (!(params.detection_radius > 0.0)) {
     throw std::invalid_argument("free surface (3D): detection_radius must be > 0");
   }
+  const double spacing = params.spacing > 0.0 ? params.spacing : params.smoothing_length;
+  flat_face_exposure_ = flat_face_rim(params.detection_radius * params.smoothing_length, spacing);
 }
 
 template <>
@@ -87,6 +115,8 @@ void FreeSurface<3>::detect(ParticleStore<3>& store, const CellList<3>& cells) {
         sphere_coverage(positions[i], cells.neighbours(i), positions, r, s, &work_->certificate);
     store.surface[i] = c.uncovered ? 1 : 0;
     store.normal[i] = c.uncovered ? c.outward : Vec<3>::Zero();
+    store.exposure[i] =
+        c.uncovered ? (c.caps == 0 ? kIsolatedRim : c.rim_length) / flat_face_exposure_ : 0.0;
   }
 }
 

@@ -160,6 +160,7 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
   result.caps = static_cast<std::uint32_t>(m);
 
   Vec<3> area = Vec<3>::Zero();  // vector area of the uncovered set, times -2
+  double rim = 0.0;              // length of its boundary on the unit sphere
   bool uncovered = false;
   for (std::size_t j = 0; j < m; ++j) {
     const SphereCap& cj = s.kept[j];
@@ -200,6 +201,7 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
     if (na == 0) {
       uncovered = true;
       area += rim_moment(cj, 0.0, kTwoPi);
+      rim += cj.sin_a * kTwoPi;
       continue;
     }
     std::sort(s.arcs.begin(), s.arcs.begin() + static_cast<std::ptrdiff_t>(na),
@@ -213,15 +215,18 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
       if (arc.begin - reach > tol_phi) {
         uncovered = true;
         area += rim_moment(cj, reach, arc.begin);
+        rim += cj.sin_a * (arc.begin - reach);
       }
       reach = std::max(reach, arc.end);
     }
     if (lead + (kTwoPi - reach) > tol_phi) {
       uncovered = true;
       area += rim_moment(cj, reach, kTwoPi + lead);
+      rim += cj.sin_a * (lead + kTwoPi - reach);
     }
   }
   result.uncovered = uncovered;
+  result.rim_length = rim;
   if (uncovered) {
     const double norm = area.norm();
     // The vector area is -area / 2; below this it is rounding (a symmetric uncovered set).

@@ -62,6 +62,10 @@ struct CoverageResult {
   Vec<3> outward = Vec<3>::Zero();  // unit mean direction of the uncovered set, or zero
   std::uint32_t caps = 0;           // caps left after dropping contained ones (diagnostics)
   bool certified = false;           // proved covered by the certificate, exact test skipped
+  // Length of the uncovered set's boundary on the unit sphere: how exposed the particle is. It
+  // grows from 0 as a gap opens, so it measures a particle that has only just become uncovered.
+  // 0 also when no neighbour is within 2 r (no boundary at all).
+  double rim_length = 0.0;
 };
 
 // Cheap proof of coverage, tried before the exact test: sample directions whose balls of
