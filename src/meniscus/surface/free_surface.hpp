@@ -97,10 +97,6 @@ class FreeSurface {
   // interior particles get 0.
   void detect(ParticleStore<Dim>& store, const CellList<Dim>& cells);
 
-  // The exposure measure (not normalised) of a particle on a flat face of the lattice: the
-  // reference of store.exposure.
-  double flat_face_exposure() const { return flat_face_exposure_; }
-
   // For every owned particle with store.surface set: store.normal (outward unit normal) and
   // store.curvature (signed total curvature, 1/m; 1/R on a circle of radius R, 2/R on a sphere).
   // Interior particles get normal 0 and curvature 0. Reads the surface flags of all particles.
@@ -114,7 +110,7 @@ class FreeSurface {
  private:
   SurfaceParams params_;
   std::unique_ptr<SurfaceWorkspace<Dim>> work_;
-  double flat_face_exposure_ = 1.0;
+  double flat_face_exposure_ = 1.0;  // store.exposure's reference, not normalised
 };
 
 // Each dimension defines its members in its own file (free_surface_2d.cpp, free_surface_3d.cpp).
