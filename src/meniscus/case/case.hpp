@@ -63,6 +63,7 @@ struct SurfaceCaseParams {
 // The relaxation pass of fill = "relaxed" (relax.hpp).
 struct RelaxParams {
   std::int64_t packing_sweeps = 300;  // shifting sweeps of the packing (body_fitted.hpp)
+  std::int64_t packing_rings = 0;     // packed fill: layers held around the packed core
   std::int64_t steps = 0;       // at most; 0: no relaxation (the default, see relax.hpp)
   double damping = 0.02;        // velocities times (1 - damping) after each step
   double tolerance = 1.0e-4;    // m/s: stop when the largest speed is below

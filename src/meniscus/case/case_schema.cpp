@@ -369,6 +369,17 @@ std::vector<KeySpec> build_schema() {
                       "its outer layer projected onto the shape",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.packing_sweeps = as_integer(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.packing_sweeps; }});
+  add({.path = "relax.packing_rings",
+       .type = T::kInteger,
+       .presence = P::kDefault,
+       .default_value = std::int64_t{0},
+       .lower = at_least(0),
+       .upper = at_most(1000),
+       .description = "fill = \"packed\": the outer layers that are concentric rings / shells "
+                      "(as fill = \"relaxed\") held around the packed core (body_fitted.hpp); "
+                      "0 packs the whole body with only its outer layer held to the shape",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.packing_rings = as_integer(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.packing_rings; }});
   add({.path = "relax.steps",
        .type = T::kInteger,
        .presence = P::kDefault,

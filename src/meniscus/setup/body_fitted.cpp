@@ -62,48 +62,118 @@ std::vector<Vec<Dim>> relaxed_packing(const Shape<Dim>& shape, double dx, int sw
   return std::vector<Vec<Dim>>(store.position.begin(), store.position.begin() + store.owned);
 }
 
+namespace {
+
+// Appends layer k (k >= 1) of the circle / sphere at radius r, unstretched: points a spacing dx
+// apart along it, so that each outer particle carries the interface patch dx^(Dim-1) that
+// Eq 7's force per particle assumes.
+template <int Dim>
+void append_layer(std::vector<Vec<Dim>>& points, long k, double r, double dx) {
+  using std::numbers::pi;
+  if constexpr (Dim == 2) {
+    // An even count, rings staggered by half a spacing: symmetric about both axes.
+    const long n = std::max(2L, 2 * std::lround(pi * r / dx));
+    const double phase = (k % 2 == 0) ? 0.5 : 0.0;
+    for (long j = 0; j < n; ++j) {
+      const double t = 2.0 * pi * (static_cast<double>(j) + phase) / static_cast<double>(n);
+      points.push_back(Vec<2>(r * std::cos(t), r * std::sin(t)));
+    }
+  } else {
+    const long n = std::max(1L, std::lround(4.0 * pi * r * r / (dx * dx)));  // dx^2 each
+    const double golden = pi * (3.0 - std::sqrt(5.0));
+    // A different orientation per shell, so that poles and seams do not line up radially.
+    const Eigen::Matrix3d turn =
+        (Eigen::AngleAxisd(static_cast<double>(k) * golden, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(static_cast<double>(k), Eigen::Vector3d(1, 1, 0).normalized()))
+            .toRotationMatrix();
+    for (long j = 0; j < n; ++j) {
+      const double z = 1.0 - (2.0 * static_cast<double>(j) + 1.0) / static_cast<double>(n);
+      const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+      const double phi = static_cast<double>(j) * golden;
+      const Vec<3> unit(rho * std::cos(phi), rho * std::sin(phi), z);
+      points.push_back(r * (turn * unit));
+    }
+  }
+}
+
+// The layer count K and spacing dr of the equal-volume circle / sphere of radius R: layers at
+// k dr, k = 1..K, the outermost half a spacing inside the surface.
+struct LayerPlan {
+  long layers = 0;
+  double dr = 0.0;
+};
+inline LayerPlan plan_layers(double radius, double dx) {
+  LayerPlan p;
+  p.layers = std::lround((radius - 0.5 * dx) / dx);
+  if (p.layers >= 1) p.dr = (radius - 0.5 * dx) / static_cast<double>(p.layers);
+  return p;
+}
+
+}  // namespace
+
 template <int Dim>
 std::vector<Vec<Dim>> layered_points(const Shape<Dim>& shape, double dx) {
-  using std::numbers::pi;
   const Vec<Dim> semi = shape.half_extent();
   const double radius = std::pow(semi.prod(), 1.0 / Dim);
   std::vector<Vec<Dim>> points;
   if (radius < 0.5 * dx) return points;
   points.push_back(Vec<Dim>::Zero());
-  // Layers k = 1..K at k dr, the outermost half a spacing inside the surface.
-  const long layers = std::lround((radius - 0.5 * dx) / dx);
-  if (layers < 1) return points;
-  const double dr = (radius - 0.5 * dx) / static_cast<double>(layers);
+  const LayerPlan plan = plan_layers(radius, dx);
+  for (long k = 1; k <= plan.layers; ++k) {
+    append_layer<Dim>(points, k, static_cast<double>(k) * plan.dr, dx);
+  }
   const Vec<Dim> stretch = semi / radius;
-  for (long k = 1; k <= layers; ++k) {
-    const double r = static_cast<double>(k) * dr;
-    if constexpr (Dim == 2) {
-      // Spaced dx along the ring, so that each particle carries the interface patch dx that
-      // Eq 7's force per particle assumes; an even count, rings staggered by half a spacing:
-      // symmetric about both axes.
-      const long n = std::max(2L, 2 * std::lround(pi * r / dx));
-      const double phase = (k % 2 == 0) ? 0.5 : 0.0;
-      for (long j = 0; j < n; ++j) {
-        const double t = 2.0 * pi * (static_cast<double>(j) + phase) / static_cast<double>(n);
-        points.push_back(Vec<2>(r * std::cos(t), r * std::sin(t)).cwiseProduct(stretch));
-      }
-    } else {
-      const long n = std::max(1L, std::lround(4.0 * pi * r * r / (dx * dx)));  // dx^2 each
-      const double golden = pi * (3.0 - std::sqrt(5.0));
-      // A different orientation per shell, so that poles and seams do not line up radially.
-      const Eigen::Matrix3d turn =
-          (Eigen::AngleAxisd(static_cast<double>(k) * golden, Eigen::Vector3d::UnitZ()) *
-           Eigen::AngleAxisd(static_cast<double>(k), Eigen::Vector3d(1, 1, 0).normalized()))
-              .toRotationMatrix();
-      for (long j = 0; j < n; ++j) {
-        const double z = 1.0 - (2.0 * static_cast<double>(j) + 1.0) / static_cast<double>(n);
-        const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-        const double phi = static_cast<double>(j) * golden;
-        const Vec<3> unit(rho * std::cos(phi), rho * std::sin(phi), z);
-        points.push_back((r * (turn * unit)).cwiseProduct(stretch));
+  for (Vec<Dim>& x : points) x = x.cwiseProduct(stretch);
+  return points;
+}
+
+template <int Dim>
+std::vector<Vec<Dim>> ringed_packing(const Shape<Dim>& shape, double dx, int rings, int sweeps,
+                                     PackingReport* report) {
+  const Vec<Dim> semi = shape.half_extent();
+  const double radius = std::pow(semi.prod(), 1.0 / Dim);
+  const LayerPlan plan = plan_layers(radius, dx);
+  if (radius < 0.5 * dx || plan.layers <= rings) return layered_points(shape, dx);
+  // The outer layers, held where they are; the core is the clipped lattice of the circle /
+  // sphere that ends half a layer spacing inside the innermost of them, its spacing chosen so
+  // that a core particle has the volume of a layer particle, dx^(Dim-1) dr (dr is not dx).
+  std::vector<Vec<Dim>> held;
+  for (long k = plan.layers - rings + 1; k <= plan.layers; ++k) {
+    append_layer<Dim>(held, k, static_cast<double>(k) * plan.dr, dx);
+  }
+  const double core_radius = (static_cast<double>(plan.layers - rings) + 0.5) * plan.dr;
+  const Shape<Dim> core(ShapeKind::kEllipsoid, Vec<Dim>::Zero(),
+                        Vec<Dim>::Constant(core_radius), Shape<Dim>::kTolerance * dx);
+  ParticleStore<Dim> store;
+  for (const Vec<Dim>& d : held) store.add(d, Vec<Dim>::Zero(), 1.0, 1.0, 0);
+  const double spacing = std::pow(std::pow(dx, Dim - 1) * plan.dr, 1.0 / Dim);
+  for (const Vec<Dim>& d : lattice_offsets(core, spacing)) store.add(d, Vec<Dim>::Zero(), 1.0, 1.0, 0);
+  std::fill(store.volume.begin(), store.volume.end(), std::pow(spacing, Dim));
+  // No particle is flagged surface: the core is surrounded by the held layers, so its
+  // neighbourhoods are complete and it moves freely down the concentration gradient.
+  const CubicSpline<Dim> kernel(dx);
+  CellList<Dim> cells;
+  std::vector<Vec<Dim>> shift;
+  PackingReport r;
+  for (int s = 0; s < sweeps; ++s) {
+    cells.build(store.position, store.owned, kernel.support_radius());
+    shift_particles(store, cells, kernel, kPackingShift, shift);
+    double largest = 0.0;
+    for (std::size_t i = 0; i < store.owned; ++i) {
+      if (i < held.size()) {
+        store.position[i] = held[i];
+      } else {
+        largest = std::max(largest, shift[i].norm());
       }
     }
+    r.last_max_shift = largest;
+    r.sweeps = s + 1;
   }
+  if (report) *report = r;
+  const Vec<Dim> stretch = semi / radius;
+  std::vector<Vec<Dim>> points;
+  points.reserve(store.owned);
+  for (std::size_t i = 0; i < store.owned; ++i) points.push_back(store.position[i].cwiseProduct(stretch));
   return points;
 }
 
@@ -111,5 +181,7 @@ template std::vector<Vec<2>> layered_points<2>(const Shape<2>&, double);
 template std::vector<Vec<3>> layered_points<3>(const Shape<3>&, double);
 template std::vector<Vec<2>> relaxed_packing<2>(const Shape<2>&, double, int, PackingReport*);
 template std::vector<Vec<3>> relaxed_packing<3>(const Shape<3>&, double, int, PackingReport*);
+template std::vector<Vec<2>> ringed_packing<2>(const Shape<2>&, double, int, int, PackingReport*);
+template std::vector<Vec<3>> ringed_packing<3>(const Shape<3>&, double, int, int, PackingReport*);
 
 }  // namespace meniscus

@@ -22,6 +22,13 @@
 // set per shell, each shell turned differently), then stretched onto the shape by
 // x_a -> x_a semi_axis_a / R (volume-preserving). Regular layers under the surface, a hexagonal
 // packing near the centre.
+// relax.packing_rings = M > 0 with fill = "packed": the outer M layers of the layered fill, held
+// in place, around a packed core (the clipped lattice of the circle / sphere ending half a layer
+// spacing inside them, relaxed by shifting with every neighbourhood complete). The plain packing
+// keeps the clipped lattice's depths in the band within the kernel support of the surface,
+// which the Laplace pressure then pushes coherently (docs/validation.md); the layers sit one
+// spacing apart there, and the core stays disordered (a lattice of layers all the way in is a
+// crystal, measured ~14 % fast in 2D).
 // Rectangles and boxes are already body-fitted by the lattice (fill.hpp) and keep it.
 #include <vector>
 
@@ -43,9 +50,16 @@ std::vector<Vec<Dim>> relaxed_packing(const Shape<Dim>& shape, double dx, int sw
 template <int Dim>
 std::vector<Vec<Dim>> layered_points(const Shape<Dim>& shape, double dx);
 
+// The packed core under `rings` held layers (above); all layers when the body has no more.
+template <int Dim>
+std::vector<Vec<Dim>> ringed_packing(const Shape<Dim>& shape, double dx, int rings, int sweeps,
+                                     PackingReport* report = nullptr);
+
 extern template std::vector<Vec<2>> layered_points<2>(const Shape<2>&, double);
 extern template std::vector<Vec<3>> layered_points<3>(const Shape<3>&, double);
 extern template std::vector<Vec<2>> relaxed_packing<2>(const Shape<2>&, double, int, PackingReport*);
 extern template std::vector<Vec<3>> relaxed_packing<3>(const Shape<3>&, double, int, PackingReport*);
+extern template std::vector<Vec<2>> ringed_packing<2>(const Shape<2>&, double, int, int, PackingReport*);
+extern template std::vector<Vec<3>> ringed_packing<3>(const Shape<3>&, double, int, int, PackingReport*);
 
 }  // namespace meniscus

@@ -267,7 +267,7 @@ void quiet_start(const Case& c, const std::vector<Shape<Dim>>& shapes,
   for (std::size_t b = 0; b < shapes.size(); ++b) {
     BodyFillReport r;
     r.layout = shapes[b].kind() != ShapeKind::kEllipsoid ? "lattice"
-               : c.bodies[b].fill == "packed"           ? "packed"
+               : c.bodies[b].fill == "packed"           ? (c.relax.packing_rings > 0 ? "layers+packed" : "packed")
                : c.bodies[b].fill == "relaxed"          ? "layers"
                                                         : "lattice";
     r.particles = first[b + 1] - first[b];
@@ -356,8 +356,10 @@ ParticleStore<Dim> fill_bodies(const Case& c, FillReport* report) {
       for (const Vec<Dim>& d : layered_points(shapes[b], dx)) add(d);
     } else if (c.bodies[b].fill == "packed" && shapes[b].kind() == ShapeKind::kEllipsoid) {
       PackingReport packing;
-      for (const Vec<Dim>& d :
-           relaxed_packing(shapes[b], dx, static_cast<int>(c.relax.packing_sweeps), &packing)) {
+      const int sweeps = static_cast<int>(c.relax.packing_sweeps);
+      const int rings = static_cast<int>(c.relax.packing_rings);
+      for (const Vec<Dim>& d : rings > 0 ? ringed_packing(shapes[b], dx, rings, sweeps, &packing)
+                                         : relaxed_packing(shapes[b], dx, sweeps, &packing)) {
         add(d);
       }
       packings[b] = packing;

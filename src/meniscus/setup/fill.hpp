@@ -19,7 +19,7 @@ namespace meniscus {
 
 // How the initial state of each body came out (logged by the run, written to summary.json).
 struct BodyFillReport {
-  std::string layout;           // "layers" or "packed" (body_fitted.hpp), or "lattice"
+  std::string layout;           // "layers", "packed" or "layers+packed" (body_fitted.hpp), or "lattice"
   int packing_sweeps = 0;
   double packing_last_shift = 0.0;  // m, largest shift of the last packing sweep
   std::size_t particles = 0;

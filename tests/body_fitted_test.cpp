@@ -1,0 +1,120 @@
+// The packed core under held layers (relax.packing_rings): the outer layers are exactly the
+// layered fill's rings / shells, the core stays inside them, the count matches the volume, the
+// core's spacing is even (summation number density) and no pair comes closer than the cubic
+// spline's repulsion holds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "meniscus/kernels/cubic_spline.hpp"
+#include "meniscus/setup/body_fitted.hpp"
+#include "meniscus/setup/shapes.hpp"
+
+namespace meniscus {
+namespace {
+
+using std::numbers::pi;
+
+template <int Dim>
+Shape<Dim> ball(double radius) {
+  return Shape<Dim>(ShapeKind::kEllipsoid, Vec<Dim>::Zero(), Vec<Dim>::Constant(radius), 1e-9);
+}
+
+// Points whose distance from the centre is r to 1e-9.
+template <int Dim>
+long count_at_radius(const std::vector<Vec<Dim>>& p, double r) {
+  return std::count_if(p.begin(), p.end(), [&](const Vec<Dim>& x) { return std::abs(x.norm() - r) < 1e-9; });
+}
+
+template <int Dim>
+double closest_pair(const std::vector<Vec<Dim>>& p) {
+  double d = 1e300;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.size(); ++j) d = std::min(d, (p[i] - p[j]).norm());
+  }
+  return d;
+}
+
+// Summation number density times the particle volume dx^(Dim-1) dr at the points within
+// `inside` of the centre: 1 where the spacing is even.
+template <int Dim>
+std::pair<double, double> number_density_range(const std::vector<Vec<Dim>>& p, double dx, double dr,
+                                               double inside) {
+  const CubicSpline<Dim> w(dx);
+  double lo = 1e300, hi = -1e300;
+  for (const Vec<Dim>& x : p) {
+    if (x.norm() > inside) continue;
+    double n = 0.0;
+    for (const Vec<Dim>& y : p) n += w.value((x - y).norm());
+    lo = std::min(lo, n * std::pow(dx, Dim - 1) * dr);
+    hi = std::max(hi, n * std::pow(dx, Dim - 1) * dr);
+  }
+  return {lo, hi};
+}
+
+TEST(RingedPacking, OuterRingsAreTheLayersAndTheCorePacksInside2d) {
+  const double dx = 1.0, radius = 16.0;
+  const auto shape = ball<2>(radius);
+  const auto p = ringed_packing(shape, dx, 3, 300);
+  // The layered plan: K = round((R - dx/2) / dx) = 16 rings at k dr, dr = 15.5 / 16.
+  const long layers = 16;
+  const double dr = (radius - 0.5 * dx) / layers;
+  for (long k = layers - 2; k <= layers; ++k) {
+    const double r = k * dr;
+    EXPECT_EQ(count_at_radius(p, r), 2 * std::lround(pi * r / dx)) << "ring " << k;
+  }
+  // The core stays half a layer spacing inside the innermost held ring.
+  double core = 0.0;
+  for (const auto& x : p) {
+    if (x.norm() < (layers - 2) * dr - 1e-9) core = std::max(core, x.norm());
+  }
+  EXPECT_LT(core, (layers - 2) * dr - 0.6 * dx);
+  // Every particle has the volume of a ring particle, dx dr.
+  EXPECT_NEAR(static_cast<double>(p.size()) * dx * dr / (pi * radius * radius), 1.0, 0.01);
+  EXPECT_GT(closest_pair(p), 0.75 * dx);
+  // Even spacing where the kernel support lies in the core and the held rings (the outer ring
+  // itself is short of neighbours by construction).
+  const auto [lo, hi] = number_density_range(p, dx, dr, radius - 2.5 * dx);
+  EXPECT_GT(lo, 0.96);
+  EXPECT_LT(hi, 1.04);
+}
+
+TEST(RingedPacking, OuterShellsAreTheLayersAndTheCorePacksInside3d) {
+  const double dx = 1.0, radius = 7.2;
+  const auto shape = ball<3>(radius);
+  const auto p = ringed_packing(shape, dx, 2, 200);
+  const long layers = 7;
+  const double dr = (radius - 0.5 * dx) / layers;
+  for (long k = layers - 1; k <= layers; ++k) {
+    const double r = k * dr;
+    EXPECT_EQ(count_at_radius(p, r), std::lround(4.0 * pi * r * r / (dx * dx))) << "shell " << k;
+  }
+  EXPECT_NEAR(static_cast<double>(p.size()) * dx * dx * dr / (4.0 / 3.0 * pi * std::pow(radius, 3)), 1.0,
+              0.03);
+  EXPECT_GT(closest_pair(p), 0.7 * dx);
+}
+
+TEST(RingedPacking, StretchedOntoTheEllipseAndAllLayersWhenTheBodyHasNoMore) {
+  const double dx = 1.0;
+  const Shape<2> ellipse(ShapeKind::kEllipsoid, Vec<2>::Zero(), Vec<2>(8.8, 8.0 * 8.0 / 8.8), 1e-9);
+  const auto p = ringed_packing(ellipse, dx, 1, 100);
+  // The outer ring lies on the ellipse half a spacing (of the equal-area circle) inside.
+  const double radius = 8.0, scale = (radius - 0.5 * dx) / radius;
+  long on_layer = 0;
+  for (const auto& x : p) {
+    const double level = std::hypot(x.x() / (8.8 * scale), x.y() / (8.0 * 8.0 / 8.8 * scale));
+    if (std::abs(level - 1.0) < 1e-9) ++on_layer;
+  }
+  EXPECT_EQ(on_layer, 2 * std::lround(pi * (radius - 0.5 * dx) / dx));
+  // Asking for as many held layers as the body has gives the layered fill itself.
+  const auto all = ringed_packing(ball<2>(4.0), dx, 4, 100);
+  const auto layered = layered_points(ball<2>(4.0), dx);
+  ASSERT_EQ(all.size(), layered.size());
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i], layered[i]);
+}
+
+}  // namespace
+}  // namespace meniscus
