@@ -55,46 +55,49 @@ std::pair<double, double> number_density_range(const std::vector<Vec<Dim>>& p, d
   return {lo, hi};
 }
 
-TEST(RingedPacking, OuterRingsAreTheLayersAndTheCorePacksInside2d) {
-  const double dx = 1.0, radius = 16.0;
-  const auto shape = ball<2>(radius);
-  const auto p = ringed_packing(shape, dx, 3, 300);
-  // The layered plan: K = round((R - dx/2) / dx) = 16 rings at k dr, dr = 15.5 / 16.
-  const long layers = 16;
-  const double dr = (radius - 0.5 * dx) / layers;
-  for (long k = layers - 2; k <= layers; ++k) {
-    const double r = k * dr;
-    EXPECT_EQ(count_at_radius(p, r), 2 * std::lround(pi * r / dx)) << "ring " << k;
+// The layered fill's point count on layer radius r: 2D an even count spaced dx, 3D area / dx^2.
+template <int Dim>
+long layer_count(double r, double dx) {
+  if constexpr (Dim == 2) return 2 * std::lround(pi * r / dx);
+  return std::lround(4.0 * pi * r * r / (dx * dx));
+}
+
+// A ball of `radius` spacings whose layered plan has `layers` layers (K = round(R - 1/2)),
+// packed under `rings` of them.
+template <int Dim>
+void expect_packed_under_held_layers(double radius, long layers, int rings, int sweeps,
+                                     double closest) {
+  const double dx = 1.0;
+  const auto p = ringed_packing(ball<Dim>(radius), dx, rings, sweeps);
+  const double dr = (radius - 0.5 * dx) / static_cast<double>(layers);
+  const long innermost = layers - rings + 1;
+  for (long k = innermost; k <= layers; ++k) {
+    const double r = static_cast<double>(k) * dr;
+    EXPECT_EQ(count_at_radius(p, r), layer_count<Dim>(r, dx)) << "layer " << k;
   }
-  // The core stays half a layer spacing inside the innermost held ring.
+  // The core stays half a layer spacing inside the innermost held layer.
   double core = 0.0;
   for (const auto& x : p) {
-    if (x.norm() < (layers - 2) * dr - 1e-9) core = std::max(core, x.norm());
+    if (x.norm() < static_cast<double>(innermost) * dr - 1e-9) core = std::max(core, x.norm());
   }
-  EXPECT_LT(core, (layers - 2) * dr - 0.6 * dx);
-  // Every particle has the volume of a ring particle, dx dr.
-  EXPECT_NEAR(static_cast<double>(p.size()) * dx * dr / (pi * radius * radius), 1.0, 0.01);
-  EXPECT_GT(closest_pair(p), 0.75 * dx);
-  // Even spacing where the kernel support lies in the core and the held rings (the outer ring
-  // itself is short of neighbours by construction).
+  EXPECT_LT(core, static_cast<double>(innermost) * dr - 0.6 * dx);
+  // Every particle has the volume of a layer particle, dx^(Dim-1) dr.
+  const double ball_volume = Dim == 2 ? pi * radius * radius : 4.0 / 3.0 * pi * std::pow(radius, 3);
+  EXPECT_NEAR(static_cast<double>(p.size()) * dr / ball_volume, 1.0, 0.01 * (Dim - 1));
+  EXPECT_GT(closest_pair(p), closest * dx);
+  // Even spacing where the kernel support lies in the core and the held layers (the outer
+  // layer itself is short of neighbours by construction).
   const auto [lo, hi] = number_density_range(p, dx, dr, radius - 2.5 * dx);
   EXPECT_GT(lo, 0.96);
   EXPECT_LT(hi, 1.04);
 }
 
+TEST(RingedPacking, OuterRingsAreTheLayersAndTheCorePacksInside2d) {
+  expect_packed_under_held_layers<2>(16.0, 16, 3, 300, 0.75);
+}
+
 TEST(RingedPacking, OuterShellsAreTheLayersAndTheCorePacksInside3d) {
-  const double dx = 1.0, radius = 7.2;
-  const auto shape = ball<3>(radius);
-  const auto p = ringed_packing(shape, dx, 2, 200);
-  const long layers = 7;
-  const double dr = (radius - 0.5 * dx) / layers;
-  for (long k = layers - 1; k <= layers; ++k) {
-    const double r = k * dr;
-    EXPECT_EQ(count_at_radius(p, r), std::lround(4.0 * pi * r * r / (dx * dx))) << "shell " << k;
-  }
-  EXPECT_NEAR(static_cast<double>(p.size()) * dx * dx * dr / (4.0 / 3.0 * pi * std::pow(radius, 3)), 1.0,
-              0.03);
-  EXPECT_GT(closest_pair(p), 0.7 * dx);
+  expect_packed_under_held_layers<3>(7.2, 7, 2, 200, 0.7);
 }
 
 TEST(RingedPacking, StretchedOntoTheEllipseAndAllLayersWhenTheBodyHasNoMore) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <Eigen/Geometry>
@@ -142,12 +143,29 @@ std::vector<Vec<Dim>> ringed_packing(const Shape<Dim>& shape, double dx, int rin
     append_layer<Dim>(held, k, static_cast<double>(k) * plan.dr, dx);
   }
   const double core_radius = (static_cast<double>(plan.layers - rings) + 0.5) * plan.dr;
-  const Shape<Dim> core(ShapeKind::kEllipsoid, Vec<Dim>::Zero(),
-                        Vec<Dim>::Constant(core_radius), Shape<Dim>::kTolerance * dx);
+  const double spacing = std::pow(std::pow(dx, Dim - 1) * plan.dr, 1.0 / Dim);
+  // A small ball's clipped lattice holds a few per cent more or fewer points than its volume
+  // over spacing^Dim; the clipping radius nearest that count within a quarter spacing is taken.
+  const double unit_ball = Dim == 2 ? std::numbers::pi : 4.0 / 3.0 * std::numbers::pi;
+  const double wanted = unit_ball * std::pow(core_radius / spacing, Dim);
+  std::vector<Vec<Dim>> core_points;
+  double best = std::numeric_limits<double>::infinity();
+  for (int step = 0; step <= 10; ++step) {
+    // 0, -0.05, +0.05, -0.1, ... +0.25 spacings.
+    const double delta =
+        (step % 2 == 0 ? 1.0 : -1.0) * 0.05 * static_cast<double>((step + 1) / 2) * spacing;
+    const Shape<Dim> clip(ShapeKind::kEllipsoid, Vec<Dim>::Zero(),
+                          Vec<Dim>::Constant(core_radius + delta), Shape<Dim>::kTolerance * dx);
+    std::vector<Vec<Dim>> points = lattice_offsets(clip, spacing);
+    const double miss = std::abs(static_cast<double>(points.size()) - wanted);
+    if (miss < best) {
+      best = miss;
+      core_points = std::move(points);
+    }
+  }
   ParticleStore<Dim> store;
   for (const Vec<Dim>& d : held) store.add(d, Vec<Dim>::Zero(), 1.0, 1.0, 0);
-  const double spacing = std::pow(std::pow(dx, Dim - 1) * plan.dr, 1.0 / Dim);
-  for (const Vec<Dim>& d : lattice_offsets(core, spacing)) store.add(d, Vec<Dim>::Zero(), 1.0, 1.0, 0);
+  for (const Vec<Dim>& d : core_points) store.add(d, Vec<Dim>::Zero(), 1.0, 1.0, 0);
   std::fill(store.volume.begin(), store.volume.end(), std::pow(spacing, Dim));
   // No particle is flagged surface: the core is surrounded by the held layers, so its
   // neighbourhoods are complete and it moves freely down the concentration gradient.
