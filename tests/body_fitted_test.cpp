@@ -9,8 +9,10 @@
 #include <numbers>
 #include <vector>
 
+#include "meniscus/case/case_reader.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"
 #include "meniscus/setup/body_fitted.hpp"
+#include "meniscus/setup/fill.hpp"
 #include "meniscus/setup/shapes.hpp"
 
 namespace meniscus {
@@ -117,6 +119,42 @@ TEST(RingedPacking, StretchedOntoTheEllipseAndAllLayersWhenTheBodyHasNoMore) {
   const auto layered = layered_points(ball<2>(4.0), dx);
   ASSERT_EQ(all.size(), layered.size());
   for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i], layered[i]);
+}
+
+TEST(RingedPacking, ReadFromTheCaseAndReportedByTheFill) {
+  // A 2D drop of R = 16.4 dx with two held rings: the fill reports the
+  // layout, and the outer ring is the layered fill's, on the ellipse half a spacing inside.
+  const Case c = read_case_text(R"(
+name = "rings"
+dimension = 2
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+sound_speed = 20.0
+surface_tension = 2.5
+[discretization]
+spacing = 2.5e-4
+density = "continuity"
+[relax]
+packing_rings = 2
+[time]
+end = 1.0e-3
+[[body]]
+shape = "circle"
+center = [0.0, 0.0]
+radius = 4.1e-3
+fill = "packed"
+)",
+                                "rings.toml");
+  EXPECT_EQ(c.relax.packing_rings, 2);
+  FillReport report;
+  const ParticleStore<2> store = fill_bodies<2>(c, &report);
+  ASSERT_EQ(report.bodies.size(), 1u);
+  EXPECT_EQ(report.bodies[0].layout, "layers+packed");
+  const double dx = 2.5e-4, dr = (4.1e-3 - 0.5 * dx) / 16.0;  // round(15.9) layers
+  std::vector<Vec<2>> points(store.position.begin(), store.position.begin() + store.owned);
+  EXPECT_EQ(count_at_radius(points, 16.0 * dr), layer_count<2>(16.0 * dr, dx));
+  EXPECT_EQ(count_at_radius(points, 15.0 * dr), layer_count<2>(15.0 * dr, dx));
 }
 
 }  // namespace
