@@ -146,8 +146,8 @@ std::vector<Vec<Dim>> ringed_packing(const Shape<Dim>& shape, double dx, int rin
   const double spacing = std::pow(std::pow(dx, Dim - 1) * plan.dr, 1.0 / Dim);
   // A small ball's clipped lattice holds a few per cent more or fewer points than its volume
   // over spacing^Dim; the clipping radius nearest that count within a quarter spacing is taken.
-  const double unit_ball = Dim == 2 ? std::numbers::pi : 4.0 / 3.0 * std::numbers::pi;
-  const double wanted = unit_ball * std::pow(core_radius / spacing, Dim);
+  const Shape<Dim> core(ShapeKind::kEllipsoid, Vec<Dim>::Zero(), Vec<Dim>::Constant(core_radius), 0.0);
+  const double wanted = core.volume() / std::pow(spacing, Dim);
   std::vector<Vec<Dim>> core_points;
   double best = std::numeric_limits<double>::infinity();
   for (int step = 0; step <= 10; ++step) {
