@@ -2,8 +2,9 @@
 // run in a few minutes: the static Laplace pressure in 2D and 3D, the mode-2 frequency of a
 // reduced 3D drop (within 5 %), of a 2D drop at R = 32 dx started with a mode-2 velocity from
 // the round drop (within 3 %), and of the paper's 798-particle drop as its case file runs it,
-// one period (within 3 %). The paper's 3224-particle target, which this code does not meet
-// yet, is a "validation"-label test in tests/validation/; numbers in docs/validation.md.
+// one period (within 3 %); and the cube's case file at twice its spacing, which must stay whole
+// and settle. The paper's 3224-particle target, which this code does not meet yet, is a
+// "validation"-label test in tests/validation/; numbers in docs/validation.md.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "drop_dynamics_support.hpp"
+#include "meniscus/validation/flying_particles.hpp"
 
 namespace meniscus {
 namespace {
@@ -52,6 +54,48 @@ TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
   // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured +1.14 % (9 s in ctest on this 2-core machine).
   const auto m = testing::measure_case_file_mode_two<2>("oscillating_drop_2d.toml", 0.0135);
   EXPECT_NEAR(m.rel_error, 0.0, 0.03);
+}
+
+TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
+  // cases/cube_drop_3d.toml at twice its spacing (12^3 = 1728 particles, side 6 mm), 4 ms: a
+  // little more than one period of the n = 4 mode (T = 3.5 ms at this size). Measured on this
+  // machine: largest speed 2.0 m/s, late / early kinetic-energy peak 0.48, no particle off,
+  // about 100 s. With the case file's previous set (summation density with Shepard on the
+  // surface, the paper's frame and coverage radius) the corners come apart: 24 m/s, kinetic
+  // energy x4 by 4 ms.
+  Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
+                          "cube_drop_3d.toml");
+  c.discretization.spacing = 5.0e-4;
+  c.bodies[0].size = {6.0e-3, 6.0e-3, 6.0e-3};
+  const double end = 4.0e-3;
+  Simulation<3> sim(c, fill_bodies<3>(c));
+  ASSERT_EQ(sim.particles().owned, 1728u);
+  double early_peak = 0.0, late_peak = 0.0, max_speed = 0.0, volume0 = 0.0, volume_drift = 0.0;
+  while (sim.time() < end * (1.0 - 1e-12)) {
+    const auto d = sim.diagnostics();
+    if (volume0 == 0.0) volume0 = d.volume;
+    volume_drift = std::max(volume_drift, std::abs(d.volume / volume0 - 1.0));
+    max_speed = std::max(max_speed, d.max_speed);
+    if (d.time < 0.5 * end) early_peak = std::max(early_peak, d.kinetic_energy);
+    if (d.time > 0.75 * end) late_peak = std::max(late_peak, d.kinetic_energy);
+    sim.step(end);
+  }
+  FramePositions frame;
+  frame.dimension = 3;
+  const auto& p = sim.particles();
+  for (std::size_t i = 0; i < p.owned; ++i)
+    for (int k = 0; k < 3; ++k) frame.coordinates.push_back(p.position[i][k]);
+  const FlyingParticles off = count_flying_particles(frame, c.discretization.spacing);
+  std::printf("reduced cube, 1728 particles: largest speed %.3g m/s, kinetic energy peaks %.3g "
+              "(first half) and %.3g J (last quarter), ratio %.3f; volume drift %.3g; %zu "
+              "particles off\n",
+              max_speed, early_peak, late_peak, late_peak / early_peak, volume_drift, off.flying);
+  EXPECT_EQ(off.flying, 0u);
+  EXPECT_LT(max_speed, 3.0);  // the paper's largest is 1.22 m/s (full cube, 0.5 ms)
+  // The n = 4 mode hands its energy back and forth with the surface; decaying means the late
+  // peak stays well below the first.
+  EXPECT_LT(late_peak, 0.7 * early_peak);
+  EXPECT_LT(volume_drift, 0.01);
 }
 
 }  // namespace
