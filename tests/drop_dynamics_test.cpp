@@ -57,8 +57,9 @@ TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
 }
 
 TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
-  // cases/cube_drop_3d.toml at twice its spacing (12^3 = 1728 particles, side 6 mm), 4 ms: a
-  // little more than one period of the n = 4 mode (T = 3.5 ms at this size). Measured on this
+  // cases/cube_drop_3d.toml at twice its spacing (12^3 = 1728 particles, side 6 mm), 4 ms:
+  // more than the linear n = 4 period (3.4 ms at this size; the large first swing is slower,
+  // its kinetic energy peaking at 0.6 ms and again near 2.9 ms). Measured on this
   // machine: largest speed 2.0 m/s, late / early kinetic-energy peak 0.48, no particle off,
   // about 100 s. With the case file's previous set (summation density with Shepard on the
   // surface, the paper's frame and coverage radius) the corners come apart: 24 m/s, kinetic
