@@ -320,7 +320,9 @@ TEST_F(Restart, BranchChangesTheMethodFromACheckpointAndLeavesTheSourceAlone) {
   for (long s : steps) {
     std::getline(src, a);
     std::getline(br, b);
-    if (s <= 160) EXPECT_EQ(a, b) << "row of step " << s;
+    if (s <= 160) {
+      EXPECT_EQ(a, b) << "row of step " << s;
+    }
     differing += a != b;
   }
   EXPECT_EQ(differing, 480 - 160) << "every row after the branch point reflects the new settings";

@@ -253,7 +253,9 @@ TEST(Surface2DExposure, OneOnAFlatFaceZeroInsideAndOpeningFromZero) {
     std::printf("  e = %.4f: exposure %.6f, / e = %.4f\n", e, store.exposure[p],
                 store.exposure[p] / e);
     EXPECT_GT(store.exposure[p], previous);
-    if (e <= 4e-3) EXPECT_NEAR(store.exposure[p] / e, 6.0 / kPi, 0.01 * 6.0 / kPi) << e;
+    if (e <= 4e-3) {
+      EXPECT_NEAR(store.exposure[p] / e, 6.0 / kPi, 0.01 * 6.0 / kPi) << e;
+    }
     previous = store.exposure[p];
   }
 }

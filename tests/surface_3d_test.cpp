@@ -199,7 +199,9 @@ TEST(Surface3DCoverage, ExposureIsOneOnAFlatFaceAndOpensFromZero) {
     EXPECT_GT(s.exposure[p], previous);
     EXPECT_LT(s.exposure[p], 0.2) << "far below the outer layer's 1";
     if (e == 1e-3) slope = s.exposure[p] / e;
-    if (e <= 4e-3) EXPECT_NEAR(s.exposure[p] / e, slope, 0.05 * slope) << "linear in e";
+    if (e <= 4e-3) {
+      EXPECT_NEAR(s.exposure[p] / e, slope, 0.05 * slope) << "linear in e";
+    }
     previous = s.exposure[p];
   }
 }
