@@ -60,7 +60,7 @@ TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
   // cases/cube_drop_3d.toml at twice its spacing (12^3 = 1728 particles, side 6 mm), 4 ms:
   // more than the linear n = 4 period (3.4 ms at this size; the large first swing is slower,
   // its kinetic energy peaking at 0.6 ms and again near 2.9 ms). Measured on this
-  // machine: largest speed 2.0 m/s, late / early kinetic-energy peak 0.48, no particle off,
+  // machine: largest speed 2.0 m/s, last / first third kinetic-energy peak 0.49, no particle off,
   // about 100 s. With the case file's previous set (summation density with Shepard on the
   // surface, the paper's frame and coverage radius) the corners come apart: 24 m/s, kinetic
   // energy x4 by 4 ms.
@@ -77,8 +77,9 @@ TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
     if (volume0 == 0.0) volume0 = d.volume;
     volume_drift = std::max(volume_drift, std::abs(d.volume / volume0 - 1.0));
     max_speed = std::max(max_speed, d.max_speed);
-    if (d.time < 0.5 * end) early_peak = std::max(early_peak, d.kinetic_energy);
-    if (d.time > 0.75 * end) late_peak = std::max(late_peak, d.kinetic_energy);
+    // The peaks over the first and last thirds, as validate-paper's envelope_ratio.
+    if (d.time < end / 3.0) early_peak = std::max(early_peak, d.kinetic_energy);
+    if (d.time > 2.0 * end / 3.0) late_peak = std::max(late_peak, d.kinetic_energy);
     sim.step(end);
   }
   FramePositions frame;
@@ -88,7 +89,7 @@ TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
     for (int k = 0; k < 3; ++k) frame.coordinates.push_back(p.position[i][k]);
   const FlyingParticles off = count_flying_particles(frame, c.discretization.spacing);
   std::printf("reduced cube, 1728 particles: largest speed %.3g m/s, kinetic energy peaks %.3g "
-              "(first half) and %.3g J (last quarter), ratio %.3f; volume drift %.3g; %zu "
+              "(first third) and %.3g J (last third), ratio %.3f; volume drift %.3g; %zu "
               "particles off\n",
               max_speed, early_peak, late_peak, late_peak / early_peak, volume_drift, off.flying);
   EXPECT_EQ(off.flying, 0u);
