@@ -77,6 +77,7 @@ FramePositions parse_frame_positions(std::string_view text, const fs::path& file
   std::size_t line_number = 0, start = 0;
   std::vector<std::string> names;
   int columns[3] = {-1, -1, -1};
+  int surface_column = -1;
   while (start < text.size()) {
     const std::size_t end = text.find('\n', start);
     const std::string_view line =
@@ -97,6 +98,8 @@ FramePositions parse_frame_positions(std::string_view text, const fs::path& file
                                 columns[0] < 0 ? "x" : "y"));
       }
       frame.dimension = columns[2] >= 0 ? 3 : 2;
+      const auto surface = std::find(names.begin(), names.end(), "surface");
+      if (surface != names.end()) surface_column = static_cast<int>(surface - names.begin());
       continue;
     }
     if (fields.size() != names.size()) {
@@ -114,6 +117,13 @@ FramePositions parse_frame_positions(std::string_view text, const fs::path& file
       }
       frame.coordinates.push_back(v);
     }
+    if (surface_column >= 0) {
+      const std::string_view flag = fields[static_cast<std::size_t>(surface_column)];
+      if (flag != "0" && flag != "1") {
+        throw error(fmt::format("line {}: column 'surface': `{}` is not 0 or 1", line_number, flag));
+      }
+      frame.surface.push_back(flag == "1" ? 1 : 0);
+    }
   }
   if (names.empty()) throw error("line 1: no header");
   return frame;
@@ -128,25 +138,31 @@ FramePositions read_frame_positions(const fs::path& file) {
   return parse_frame_positions(text.str(), file);
 }
 
-std::optional<fs::path> last_csv_frame(const fs::path& run_dir) {
+std::vector<fs::path> csv_frames(const fs::path& run_dir) {
   std::error_code ec;
   const fs::path frames = run_dir / "frames";
-  if (!fs::is_directory(frames, ec)) return std::nullopt;
-  std::optional<fs::path> best;
-  long best_number = -1;
-  for (const auto& entry : fs::directory_iterator(frames, ec)) {
-    const fs::path& p = entry.path();
-    if (p.extension() != ".csv") continue;
-    const std::string stem = p.stem().string();
-    long number = 0;
-    const auto [at, err] = std::from_chars(stem.data(), stem.data() + stem.size(), number);
-    if (stem.empty() || err != std::errc() || at != stem.data() + stem.size()) continue;
-    if (number > best_number) {
-      best_number = number;
-      best = p;
+  std::vector<std::pair<long, fs::path>> numbered;
+  if (fs::is_directory(frames, ec)) {
+    for (const auto& entry : fs::directory_iterator(frames, ec)) {
+      const fs::path& p = entry.path();
+      if (p.extension() != ".csv") continue;
+      const std::string stem = p.stem().string();
+      long number = 0;
+      const auto [at, err] = std::from_chars(stem.data(), stem.data() + stem.size(), number);
+      if (stem.empty() || err != std::errc() || at != stem.data() + stem.size()) continue;
+      numbered.emplace_back(number, p);
     }
   }
-  return best;
+  std::sort(numbered.begin(), numbered.end());
+  std::vector<fs::path> out;
+  for (auto& [number, p] : numbered) out.push_back(std::move(p));
+  return out;
+}
+
+std::optional<fs::path> last_csv_frame(const fs::path& run_dir) {
+  std::vector<fs::path> frames = csv_frames(run_dir);
+  if (frames.empty()) return std::nullopt;
+  return std::move(frames.back());
 }
 
 FlyingParticles count_flying_particles(const FramePositions& frame, double spacing,

@@ -20,20 +20,25 @@ class FrameFormatError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The positions of a frame: columns x, y (and z in 3D) found by their header names.
+// The positions of a frame: columns x, y (and z in 3D) found by their header names, and the
+// surface flags when the frame has a `surface` column.
 struct FramePositions {
   int dimension = 2;                // 3 when the header has a z column
   std::vector<double> coordinates;  // dimension values per particle, particle-major
+  std::vector<unsigned char> surface;  // 1 for a surface particle; empty: no surface column
   std::size_t size() const { return coordinates.size() / static_cast<std::size_t>(dimension); }
 };
 
 // Parses the text of a frame; `file` names it in messages. FrameFormatError for no header, no
-// x or y column, a row with the wrong number of fields or a coordinate that is not a number.
+// x or y column, a row with the wrong number of fields, a coordinate that is not a number or a
+// surface flag that is not 0 or 1.
 // A last line without its newline is read (frames are written atomically, so it is complete).
 FramePositions parse_frame_positions(std::string_view text, const std::filesystem::path& file);
 // The same from the file; IoError when it cannot be read.
 FramePositions read_frame_positions(const std::filesystem::path& file);
 
+// The frame files DIR/frames/NNNNNN.csv in the order of their numbers (none: empty).
+std::vector<std::filesystem::path> csv_frames(const std::filesystem::path& run_dir);
 // The frame file with the highest number in DIR/frames (NNNNNN.csv), or nothing.
 std::optional<std::filesystem::path> last_csv_frame(const std::filesystem::path& run_dir);
 
