@@ -403,6 +403,10 @@ TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
   ASSERT_TRUE(sq.flying.has_value()) << sq.flying_error;
   EXPECT_EQ(sq.flying_frame.filename(), "000010.csv");
   EXPECT_EQ(sq.flying->flying, 1u);
+  // Its frames have one surface particle: no outline, and the report says why.
+  EXPECT_FALSE(sq.outline_end.has_value());
+  EXPECT_NE(sq.outline_error.find("fewer than three per fitted function"), std::string::npos)
+      << sq.outline_error;
   const PaperRunResult& col = v.runs[4];
   ASSERT_TRUE(col.analysis.has_value()) << col.analysis_error;
   EXPECT_NEAR(col.analysis->angular_momentum_drift_relative, 2e-6, 1e-8);
@@ -443,6 +447,10 @@ TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
                     "dx from all others | NOT MET"),
             std::string::npos)
       << md;
+  EXPECT_NE(md.find("| final outline aspect ratio (last frame), square_2d | - | within 2 % of 1 | "
+                    "NOT MET (no outline: outline roundness: 1 surface particles"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("complete (reused)"), std::string::npos);
   EXPECT_NE(md.find("2026-01-01T00:00:00Z"), std::string::npos);
   EXPECT_EQ(md.find("collision_head_on"), std::string::npos);
@@ -474,6 +482,65 @@ TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
 
   const std::string summary = paper_summary_text(v);
   EXPECT_NE(summary.find("5 runs (1 reused, 2 failed)"), std::string::npos) << summary;
+}
+
+// A lattice frame: the particles of a square of side 2 half (first) or a disc of radius half
+// (round), the outer layer flagged surface.
+std::string outline_frame(double dx, double half, bool round) {
+  std::string text = "id,x,y,vx,vy,density,pressure,surface,curvature,nx,ny\n";
+  int id = 0;
+  const int n = static_cast<int>(std::lround(half / dx));
+  for (int i = -n; i <= n; ++i) {
+    for (int j = -n; j <= n; ++j) {
+      const double r = dx * std::hypot(i, j);
+      if (round && r > half) continue;
+      const bool surface = round ? r > half - dx : std::max(std::abs(i), std::abs(j)) == n;
+      text += fmt::format("{},{:.17g},{:.17g},0,0,1000,0,{},0,0,0\n", id++, i * dx, j * dx,
+                          surface ? 1 : 0);
+    }
+  }
+  return text;
+}
+
+TEST(PaperReport, RelaxationOutlineFromTheFirstAndLastFrames) {
+  const TempDir dir;
+  PaperRunSpec square;
+  square.group = "square_2d";
+  square.name = "square_2d";
+  square.kind = PaperRunKind::kRelaxation;
+  square.case_file = "cases/square_drop_2d.toml";
+  square.dimension = 2;
+  square.spacing = 2.5e-4;
+  square.end_time = 5e-3;
+  const fs::path run = dir / "square_2d";
+  write_square_run(run);
+  write_text(run / "frames" / "000000.csv", outline_frame(2.5e-4, 20 * 2.5e-4, false));
+  write_text(run / "frames" / "000050.csv", outline_frame(2.5e-4, 20 * 2.5e-4, true));
+  PaperValidation v;
+  v.groups = {"square_2d"};
+  v.runs.push_back(collect_paper_run(square, run, 0, false));
+  const PaperRunResult& r = v.runs[0];
+  ASSERT_TRUE(r.outline_start && r.outline_end) << r.outline_error;
+  EXPECT_GT(r.outline_start->aspect_ratio, 1.25);  // the square's corners (sqrt 2 at most)
+  EXPECT_LT(r.outline_end->aspect_ratio, 1.02);    // the disc's staircase, fitted
+  // Frame 50 at every = 0.1 ms is the run's 5 ms end, the only frame in its last quarter.
+  EXPECT_EQ(r.outline_time, (std::vector<double>{0.0, 5e-3}));
+  EXPECT_DOUBLE_EQ(r.outline_late_max, r.outline_end->aspect_ratio);
+  write_paper_validation(dir / "report", v);
+  EXPECT_TRUE(fs::exists(dir / "report" / "dynamics" / "relaxation_outline.png"));
+  const std::string md = read_all(dir / "report" / "dynamics.md");
+  EXPECT_NE(md.find("Largest over the last quarter of the run (t >= 3.75 ms, 2 frames in all)"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find(fmt::format("| outline aspect ratio, last frame (first frame: {:.4f}) | {:.4f} "
+                                "| circle at equilibrium | within 2 % of 1 | PASS |",
+                                r.outline_start->aspect_ratio, r.outline_end->aspect_ratio)),
+            std::string::npos)
+      << md;
+  const auto j = nlohmann::json::parse(read_all(dir / "report" / "dynamics.json"));
+  EXPECT_DOUBLE_EQ(j["runs"][0]["outline_last_frame"]["aspect_ratio"].get<double>(),
+                   r.outline_end->aspect_ratio);
+  EXPECT_EQ(j["runs"][0]["outline_first_frame"]["degree"], kOutlineDegree);
 }
 
 TEST(PaperReport, ACompleteRunOfTheSameCaseIsReusedAndNothingElse) {

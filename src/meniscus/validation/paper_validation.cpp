@@ -507,6 +507,20 @@ std::string final_aspect_status(const PaperRunResult& r) {
   return status_word(std::abs(r.final_aspect_ratio - 1.0) <= kAspectTolerance);
 }
 
+// The same target on the outline of the last frame, which also sees corners (a cube's extents
+// are equal): round only if this is met as well.
+std::string final_outline_status(const PaperRunResult& r) {
+  if (!r.completed) return "NOT MET (run failed)";
+  if (r.spec.shortened) return "NOT ASSESSED (quick mode: run shortened)";
+  if (!r.outline_end || !std::isfinite(r.outline_end->aspect_ratio))
+    return "NOT MET (no outline: " + (r.outline_error.empty() ? "no data" : r.outline_error) + ")";
+  return status_word(std::abs(r.outline_end->aspect_ratio - 1.0) <= kAspectTolerance);
+}
+
+std::string outline_text(const std::optional<OutlineRoundness>& o) {
+  return o ? num(o->aspect_ratio, "{:.4f}") : "-";
+}
+
 std::string decaying_status(const PaperRunResult& r) {
   if (!r.completed) return "NOT MET (run failed)";
   if (r.spec.shortened) return "NOT ASSESSED (quick mode: run shortened)";
@@ -562,6 +576,8 @@ std::vector<TargetRow> target_rows(const PaperValidation& v) {
     if (r.spec.kind == PaperRunKind::kRelaxation) {
       rows.push_back({"final aspect ratio, " + r.spec.name, num(r.final_aspect_ratio),
                       "within 2 % of 1", final_aspect_status(r)});
+      rows.push_back({"final outline aspect ratio (last frame), " + r.spec.name,
+                      outline_text(r.outline_end), "within 2 % of 1", final_outline_status(r)});
       rows.push_back({"kinetic energy decaying, " + r.spec.name,
                       fmt::format("late / early peak {}", num(r.kinetic.envelope_ratio, "{:.3g}")),
                       "below 1", decaying_status(r)});
@@ -723,6 +739,43 @@ std::optional<PlotSpec> collision_aspect_plot(const PaperValidation& v) {
   return spec;
 }
 
+// The outline aspect ratio of the square and the cube over their runs, with the 2 % target.
+std::optional<PlotSpec> relaxation_outline_plot(const PaperValidation& v) {
+  PlotSpec spec;
+  spec.title = "Square and cube: outline aspect ratio (fitted surface radius, max / min)";
+  spec.x_label = "time (ms)";
+  spec.y_label = "outline aspect ratio";
+  spec.legend = PlotSpec::kTopRight;
+  int index = 0;
+  double t_max = 0.0;
+  for (const char* name : {"square_2d", "cube_3d"}) {
+    const PaperRunResult* r = find_run(v, name);
+    if (r == nullptr || r->outline_time.empty()) continue;
+    PlotSeries s;
+    s.label = fmt::format("ours, {}{}", name, r->completed ? "" : " (failed)");
+    s.style = PlotSeries::kLine;
+    s.colour = index++;
+    for (std::size_t k = 0; k < r->outline_time.size(); ++k) {
+      s.x.push_back(1e3 * r->outline_time[k]);
+      s.y.push_back(r->outline_aspect[k]);
+    }
+    t_max = std::max(t_max, s.x.back());
+    spec.series.push_back(s);
+  }
+  if (spec.series.empty()) return std::nullopt;
+  PlotSeries target;
+  target.style = PlotSeries::kLine;
+  target.dashed = true;
+  target.colour = 6;
+  target.label = "target: round within 2 %";
+  target.x = {0.0, t_max};
+  target.y = {1.0 + kAspectTolerance, 1.0 + kAspectTolerance};
+  spec.series.push_back(target);
+  spec.x_min = 0.0;
+  spec.y_min = 1.0;
+  return spec;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Markdown sections.
 
@@ -858,9 +911,34 @@ void md_relaxation(std::string& md, const PaperValidation& v) {
         "% of 1 | {} |\n",
         num(1e3 * r.final_time, "{:.2f}"), num(r.final_aspect_ratio, "{:.4f}"),
         square ? "circle" : "sphere", final_aspect_status(r));
+    md += fmt::format(
+        "| outline aspect ratio, last frame (first frame: {}) | {} | {} at equilibrium | within "
+        "2 % of 1 | {} |\n",
+        outline_text(r.outline_start), outline_text(r.outline_end), square ? "circle" : "sphere",
+        final_outline_status(r));
     md_energy_rows(md, r);
     md_flying_rows(md, r);
     md += "\n";
+    md += fmt::format(
+        "Outline aspect ratio: the surface particles' distance from the drop's centre, fitted over "
+        "the directions by the harmonics up to degree {} (least squares), largest over smallest "
+        "radius of that outline. The extents along the axes are equal for a cube as for a "
+        "sphere; this sees the corners.{}\n\n",
+        kOutlineDegree,
+        r.outline_end
+            ? fmt::format(" Last frame: {} surface particles, mean radius {:.3f} mm, their "
+                          "scatter about the outline {:.3f} dx (rms).{}",
+                          r.outline_end->surface_particles, 1e3 * r.outline_end->mean_radius,
+                          r.outline_end->residual_rms / r.spec.spacing,
+                          r.outline_time.empty()
+                              ? std::string()
+                              : fmt::format(" Largest over the last quarter of the run (t >= "
+                                            "{:.2f} ms, {} frames in all): {}; every frame in "
+                                            "[the outline figure]"
+                                            "(dynamics/relaxation_outline.png).",
+                                            0.75e3 * r.outline_time.back(), r.outline_time.size(),
+                                            num(r.outline_late_max, "{:.4f}")))
+            : " (" + r.outline_error + ")");
     if (!r.diagnostics_error.empty()) md += "diagnostics.csv: " + r.diagnostics_error + "\n\n";
     md_speeds(md, r, paper ? paper->figures : "");
     md += fmt::format(
@@ -1037,6 +1115,20 @@ J run_json(const PaperRunResult& r) {
       j["max_elongation_time"] = jnum(r.max_elongation_time);
       const ShapeRun* paper = shape_run(s.name);
       j["paper_max_aspect_ratio"] = paper ? jnum(paper->max_aspect) : J();
+    } else {
+      const auto outline = [](const std::optional<OutlineRoundness>& o) {
+        if (!o) return J();
+        return J{{"aspect_ratio", jnum(o->aspect_ratio)},
+                 {"degree", o->degree},
+                 {"surface_particles", o->surface_particles},
+                 {"mean_radius", jnum(o->mean_radius)},
+                 {"min_radius", jnum(o->min_radius)},
+                 {"max_radius", jnum(o->max_radius)},
+                 {"residual_rms", jnum(o->residual_rms)}};
+      };
+      j["outline_first_frame"] = outline(r.outline_start);
+      j["outline_last_frame"] = outline(r.outline_end);
+      j["outline_error"] = r.outline_error.empty() ? J() : J(r.outline_error);
     }
     j["max_speed_at_paper_times"] = timed_json(r.speeds);
     j["aspect_ratio_at_paper_times"] = timed_json(r.aspects);
@@ -1220,6 +1312,40 @@ bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string
   return true;
 }
 
+namespace {
+
+// The outline of every particle frame of a relaxation run (`last` is the last one, already
+// read); the error of the last frame, else of the first, says why one is missing.
+void collect_outlines(const std::vector<fs::path>& frames, const FramePositions& last,
+                      const std::optional<Case>& c, PaperRunResult& r) {
+  std::string first_error;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    try {
+      const OutlineRoundness o =
+          outline_roundness(k + 1 == frames.size() ? last : read_frame_positions(frames[k]));
+      if (k == 0) r.outline_start = o;
+      if (k + 1 == frames.size()) r.outline_end = o;
+      if (c && std::isfinite(o.aspect_ratio)) {
+        const double t = std::min(std::stod(frames[k].stem().string()) * c->output.every,
+                                  c->time.end);
+        r.outline_time.push_back(t);
+        r.outline_aspect.push_back(o.aspect_ratio);
+      }
+    } catch (const std::exception& e) {
+      if (k + 1 == frames.size()) r.outline_error = e.what();
+      if (k == 0) first_error = std::string("first frame: ") + e.what();
+    }
+  }
+  if (r.outline_error.empty()) r.outline_error = first_error;
+  if (r.outline_time.empty()) return;
+  const double from = 0.75 * r.outline_time.back();
+  for (std::size_t k = 0; k < r.outline_time.size(); ++k)
+    if (r.outline_time[k] >= from && !(r.outline_aspect[k] <= r.outline_late_max))
+      r.outline_late_max = r.outline_aspect[k];
+}
+
+}  // namespace
+
 PaperRunResult collect_paper_run(const PaperRunSpec& spec, const fs::path& run_dir, int exit_code,
                                  bool reused) {
   PaperRunResult r;
@@ -1263,17 +1389,22 @@ PaperRunResult collect_paper_run(const PaperRunSpec& spec, const fs::path& run_d
     }
   }
   if (spec.kind != PaperRunKind::kFrequency) {
-    const auto frame = last_csv_frame(run_dir);
-    if (!frame) {
+    const std::vector<fs::path> frames = csv_frames(run_dir);
+    if (frames.empty()) {
       r.flying_error = "no particle frame (frames/NNNNNN.csv)";
+      r.outline_error = r.flying_error;
     } else {
-      r.flying_frame = *frame;
+      r.flying_frame = frames.back();
+      std::optional<FramePositions> last;
       try {
+        last = read_frame_positions(frames.back());
         const double dx = c ? c->discretization.spacing : spec.spacing;
-        r.flying = count_flying_particles(read_frame_positions(*frame), dx, kFlyingRadius);
+        r.flying = count_flying_particles(*last, dx, kFlyingRadius);
       } catch (const std::exception& e) {
         r.flying_error = e.what();
+        r.outline_error = e.what();
       }
+      if (spec.kind == PaperRunKind::kRelaxation && last) collect_outlines(frames, *last, c, r);
     }
     if (c && paper != nullptr) pick_strip(*c, *paper, r);
     if (!c) r.strip_note = "no case.toml: snapshot times unknown";
@@ -1478,6 +1609,8 @@ std::vector<fs::path> write_paper_validation(const fs::path& dir, PaperValidatio
     put(figures / "frequency_error.png", plot_png_document(*spec));
   if (auto spec = collision_aspect_plot(v))
     put(figures / "collision_aspect_ratio.png", plot_png_document(*spec));
+  if (auto spec = relaxation_outline_plot(v))
+    put(figures / "relaxation_outline.png", plot_png_document(*spec));
   for (PaperRunResult& r : v.runs) {
     r.strip_png.clear();
     if (r.strip.empty()) continue;

@@ -22,6 +22,7 @@
 
 #include "meniscus/analysis/run_analysis.hpp"
 #include "meniscus/validation/flying_particles.hpp"
+#include "meniscus/validation/outline_roundness.hpp"
 
 namespace meniscus {
 
@@ -165,6 +166,14 @@ struct PaperRunResult {
   std::optional<FlyingParticles> flying;
   std::filesystem::path flying_frame;
   std::string flying_error;
+  // Relaxation runs: how round the outline of the first and the last particle frame is
+  // (outline_roundness.hpp); outline_error says why one is missing.
+  std::optional<OutlineRoundness> outline_start, outline_end;
+  std::string outline_error;
+  // The outline aspect ratio of every particle frame that has one (time = frame number times
+  // output.every), and its largest over the last quarter of the run.
+  std::vector<double> outline_time, outline_aspect;
+  double outline_late_max = std::numeric_limits<double>::quiet_NaN();
   // Snapshots for the strip (relaxation and collision runs), and what was missing.
   std::vector<StripFrame> strip;
   std::string strip_note;
