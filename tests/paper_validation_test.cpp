@@ -541,6 +541,8 @@ TEST(PaperReport, RelaxationOutlineFromTheFirstAndLastFrames) {
   EXPECT_DOUBLE_EQ(j["runs"][0]["outline_last_frame"]["aspect_ratio"].get<double>(),
                    r.outline_end->aspect_ratio);
   EXPECT_EQ(j["runs"][0]["outline_first_frame"]["degree"], kOutlineDegree);
+  EXPECT_EQ(j["runs"][0]["outline_history"]["time"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["runs"][0]["outline_late_max"].get<double>(), r.outline_late_max);
 }
 
 TEST(PaperReport, ACompleteRunOfTheSameCaseIsReusedAndNothingElse) {

@@ -1129,6 +1129,8 @@ J run_json(const PaperRunResult& r) {
       j["outline_first_frame"] = outline(r.outline_start);
       j["outline_last_frame"] = outline(r.outline_end);
       j["outline_error"] = r.outline_error.empty() ? J() : J(r.outline_error);
+      j["outline_late_max"] = jnum(r.outline_late_max);
+      j["outline_history"] = {{"time", r.outline_time}, {"aspect_ratio", r.outline_aspect}};
     }
     j["max_speed_at_paper_times"] = timed_json(r.speeds);
     j["aspect_ratio_at_paper_times"] = timed_json(r.aspects);
