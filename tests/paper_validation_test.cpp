@@ -313,6 +313,19 @@ PaperRunSpec frequency_spec(double sigma) {
   return s;
 }
 
+// The square's spec as the plan makes it, for write_square_run's folder.
+PaperRunSpec square_spec() {
+  PaperRunSpec square;
+  square.group = "square_2d";
+  square.name = "square_2d";
+  square.kind = PaperRunKind::kRelaxation;
+  square.case_file = "cases/square_drop_2d.toml";
+  square.dimension = 2;
+  square.spacing = 2.5e-4;
+  square.end_time = 5e-3;
+  return square;
+}
+
 TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
   const TempDir dir;
   const fs::path runs = dir / "runs";
@@ -330,14 +343,7 @@ TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
   write_text(paper_run_dir(runs, lost) / "log.txt",
              "starting\nmeniscus: I/O error: cannot write x/case.toml: Is a directory\n");
   // A square.
-  PaperRunSpec square;
-  square.group = "square_2d";
-  square.name = "square_2d";
-  square.kind = PaperRunKind::kRelaxation;
-  square.case_file = "cases/square_drop_2d.toml";
-  square.dimension = 2;
-  square.spacing = 2.5e-4;
-  square.end_time = 5e-3;
+  const PaperRunSpec square = square_spec();
   write_square_run(paper_run_dir(runs, square));
   write_text(paper_run_dir(runs, square) / "frames" / "000002.csv", frame_csv(2.5e-4, false));
   write_text(paper_run_dir(runs, square) / "frames" / "000010.csv", frame_csv(2.5e-4, true));
@@ -504,14 +510,7 @@ std::string outline_frame(double dx, double half, bool round) {
 
 TEST(PaperReport, RelaxationOutlineFromTheFirstAndLastFrames) {
   const TempDir dir;
-  PaperRunSpec square;
-  square.group = "square_2d";
-  square.name = "square_2d";
-  square.kind = PaperRunKind::kRelaxation;
-  square.case_file = "cases/square_drop_2d.toml";
-  square.dimension = 2;
-  square.spacing = 2.5e-4;
-  square.end_time = 5e-3;
+  const PaperRunSpec square = square_spec();
   const fs::path run = dir / "square_2d";
   write_square_run(run);
   write_text(run / "frames" / "000000.csv", outline_frame(2.5e-4, 20 * 2.5e-4, false));

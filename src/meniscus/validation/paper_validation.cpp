@@ -602,6 +602,32 @@ std::vector<TargetRow> target_rows(const PaperValidation& v) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// A dashed black level y from t = 0 to t_end (ms).
+PlotSeries dashed_level(std::string label, double y, double t_end) {
+  PlotSeries s;
+  s.label = std::move(label);
+  s.style = PlotSeries::kLine;
+  s.dashed = true;
+  s.colour = 6;  // black
+  s.x = {0.0, t_end};
+  s.y = {y, y};
+  return s;
+}
+
+// A run's history as a line, time in ms.
+PlotSeries history_series(std::string label, int colour, const std::vector<double>& time,
+                          const std::vector<double>& value) {
+  PlotSeries s;
+  s.label = std::move(label);
+  s.style = PlotSeries::kLine;
+  s.colour = colour;
+  for (std::size_t k = 0; k < time.size(); ++k) {
+    s.x.push_back(1e3 * time[k]);
+    s.y.push_back(value[k]);
+  }
+  return s;
+}
+
 // Figures.
 
 PlotSeries rayleigh_curve(int dim, double density, double radius, double lo, double hi) {
@@ -706,27 +732,13 @@ std::optional<PlotSpec> collision_aspect_plot(const PaperValidation& v) {
   for (const char* name : {"collision_head_on_2d", "collision_head_on_3d"}) {
     const PaperRunResult* r = find_run(v, name);
     if (r == nullptr || r->aspect_time.empty()) continue;
-    PlotSeries s;
-    s.label =
-        fmt::format("ours, {}D head-on{}", r->spec.dimension, r->completed ? "" : " (failed)");
-    s.style = PlotSeries::kLine;
-    s.colour = index++;
-    for (std::size_t k = 0; k < r->aspect_time.size(); ++k) {
-      s.x.push_back(1e3 * r->aspect_time[k]);
-      s.y.push_back(r->aspect_ratio[k]);
-    }
-    t_max = std::max(t_max, s.x.back());
-    spec.series.push_back(s);
+    spec.series.push_back(history_series(
+        fmt::format("ours, {}D head-on{}", r->spec.dimension, r->completed ? "" : " (failed)"),
+        index++, r->aspect_time, r->aspect_ratio));
+    t_max = std::max(t_max, spec.series.back().x.back());
   }
   if (spec.series.empty()) return std::nullopt;
-  PlotSeries max;
-  max.style = PlotSeries::kLine;
-  max.dashed = true;
-  max.colour = 6;
-  max.label = "paper, 2D head-on: max 2.33";
-  max.x = {0.0, std::max(t_max, 70.0)};
-  max.y = {2.33, 2.33};
-  spec.series.push_back(max);
+  spec.series.push_back(dashed_level("paper, 2D head-on: max 2.33", 2.33, std::max(t_max, 70.0)));
   PlotSeries point;
   point.style = PlotSeries::kMarkers;
   point.colour = 6;
@@ -751,26 +763,13 @@ std::optional<PlotSpec> relaxation_outline_plot(const PaperValidation& v) {
   for (const char* name : {"square_2d", "cube_3d"}) {
     const PaperRunResult* r = find_run(v, name);
     if (r == nullptr || r->outline_time.empty()) continue;
-    PlotSeries s;
-    s.label = fmt::format("ours, {}{}", name, r->completed ? "" : " (failed)");
-    s.style = PlotSeries::kLine;
-    s.colour = index++;
-    for (std::size_t k = 0; k < r->outline_time.size(); ++k) {
-      s.x.push_back(1e3 * r->outline_time[k]);
-      s.y.push_back(r->outline_aspect[k]);
-    }
-    t_max = std::max(t_max, s.x.back());
-    spec.series.push_back(s);
+    spec.series.push_back(history_series(
+        fmt::format("ours, {}{}", name, r->completed ? "" : " (failed)"), index++,
+        r->outline_time, r->outline_aspect));
+    t_max = std::max(t_max, spec.series.back().x.back());
   }
   if (spec.series.empty()) return std::nullopt;
-  PlotSeries target;
-  target.style = PlotSeries::kLine;
-  target.dashed = true;
-  target.colour = 6;
-  target.label = "target: round within 2 %";
-  target.x = {0.0, t_max};
-  target.y = {1.0 + kAspectTolerance, 1.0 + kAspectTolerance};
-  spec.series.push_back(target);
+  spec.series.push_back(dashed_level("target: round within 2 %", 1.0 + kAspectTolerance, t_max));
   spec.x_min = 0.0;
   spec.y_min = 1.0;
   return spec;
