@@ -43,6 +43,12 @@ std::string analysis_text(const std::string& dir, const RunAnalysis& a) {
       "m^2");
   row("periods in the window", f ? f->periods : nan, nan, "");
   row("fit rms residual / amplitude", f ? f->rms_relative : nan, nan, "");
+  for (std::size_t k = 0; k < a.period_fits.size(); ++k) {
+    const auto& p = a.period_fits[k];
+    row(fmt::format("  rel. error, {:.4g}..{:.4g} s", p.from, p.to),
+        a.omega_theory > 0 ? p.omega / a.omega_theory - 1.0 : nan, nan, "");
+  }
+  row("  spread over those periods", a.rel_error_period_spread, nan, "(sample std)");
   row("equivalent radius (of V0)", a.radius, nan, "m");
   row("  of M0 / rho0", a.radius_from_mass, nan, "m");
   row("max aspect ratio", a.max_aspect_ratio, nan, "");

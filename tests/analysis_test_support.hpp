@@ -16,8 +16,10 @@
 namespace meniscus::analysis_test {
 
 struct SyntheticRun {
-  // moment_xx - moment_yy = amplitude exp(-gamma t) cos(omega t + phase)
+  // moment_xx - moment_yy = amplitude exp(-gamma t) cos(omega t + phase); from switch_time on
+  // (when above 0) the frequency is omega_after, the phase continuous.
   double omega = 470.0, gamma = 8.0, amplitude = 2.0e-7, phase = 0.3;
+  double switch_time = 0.0, omega_after = 0.0;
   double radius = 4.0e-3;  // the first row's volume is pi R^2
   double dt = 2.0e-5;
   std::size_t rows = 1500;
@@ -40,7 +42,10 @@ inline std::string synthetic_csv(const SyntheticRun& s) {
   std::string text = diagnostics_csv_header<2>() + "\n";
   for (std::size_t k = 0; k < s.rows; ++k) {
     const double t = s.time(k), ramp = static_cast<double>(k) / static_cast<double>(s.rows - 1);
-    const double signal = s.amplitude * std::exp(-s.gamma * t) * std::cos(s.omega * t + s.phase);
+    const double angle = s.switch_time > 0.0 && t > s.switch_time
+                             ? s.omega * s.switch_time + s.omega_after * (t - s.switch_time)
+                             : s.omega * t;
+    const double signal = s.amplitude * std::exp(-s.gamma * t) * std::cos(angle + s.phase);
     Diagnostics<2> d;
     d.step = static_cast<long>(k);
     d.time = t;

@@ -435,6 +435,12 @@ TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
 
   const std::string md = read_all(report / "dynamics.md");
   EXPECT_NE(md.find("| 2.5 | 470.00 |"), std::string::npos) << md;
+  // Its two whole periods, each fitted alone, at the planted omega.
+  const double signed_error = 470.0 / g.analysis->omega_theory - 1.0;
+  EXPECT_NE(md.find(fmt::format("| {:+.4f} | {:+.4f} / {:+.4f} |", signed_error, signed_error,
+                                signed_error)),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("failed (exit 5): step 120, t = 3.75e-4 s: particle 7: density is NaN"),
             std::string::npos)
       << md;

@@ -66,9 +66,44 @@ TEST(RunAnalysis, RecoversThePlantedValues) {
   EXPECT_NEAR(a.centroid_drift, s.centroid_drift, 1e-9 * s.centroid_drift);
   EXPECT_TRUE(a.notes.empty());
 
+  // 2.2 periods: two whole ones, each fitted alone, both at the planted omega.
+  ASSERT_EQ(a.period_fits.size(), 2u);
+  for (const auto& p : a.period_fits) EXPECT_NEAR(p.omega, s.omega, 1e-7 * s.omega);
+  EXPECT_NEAR(a.period_fits[1].from, 2 * std::numbers::pi / a.fit->omega, 1e-12);
+  EXPECT_LT(a.rel_error_period_spread, 1e-8);
+
   const nlohmann::json j = analysis_json(a);
   EXPECT_DOUBLE_EQ(j["omega"].get<double>(), a.fit->omega);
   EXPECT_TRUE(j["fit_error"].is_null());
+  EXPECT_EQ(j["period_fits"].size(), 2u);
+}
+
+TEST(RunAnalysis, EachPeriodFittedAloneShowsAFrequencyThatWanders) {
+  // omega 460 rad/s up to 15 ms, 480 after: the whole-record fit gives one omega between them
+  // with a tiny least-squares uncertainty; the periods give each its own.
+  const TempDir dir;
+  SyntheticRun s;
+  s.omega = 460.0;
+  s.switch_time = 0.015;
+  s.omega_after = 480.0;
+  write_synthetic_run(dir.path(), s);
+  const RunAnalysis a = analyze_run(dir.path());
+  ASSERT_TRUE(a.fit.has_value()) << a.fit_error;
+  const double period = 2 * std::numbers::pi / a.fit->omega;
+  ASSERT_LT(period, s.switch_time);  // the first period lies before the switch
+  ASSERT_EQ(a.period_fits.size(), 2u);
+  EXPECT_NEAR(a.period_fits[0].omega, 460.0, 1e-6 * 460.0);
+  // The second straddles the switch (mostly after it); one cosine through the kink in phase
+  // lands near 480 (480.7 measured), not at a mean of the two.
+  EXPECT_GT(a.period_fits[1].omega, 475.0);
+  EXPECT_LT(a.period_fits[1].omega, 485.0);
+  const double e0 = a.period_fits[0].omega / a.omega_theory - 1.0;
+  const double e1 = a.period_fits[1].omega / a.omega_theory - 1.0;
+  EXPECT_NEAR(a.rel_error_period_spread, std::abs(e1 - e0) / std::sqrt(2.0), 1e-12);
+  EXPECT_GT(a.rel_error_period_spread, 100 * a.fit->omega_sigma / a.omega_theory);
+  const nlohmann::json j = analysis_json(a);
+  EXPECT_NEAR(j["period_fits"][0]["rel_error"].get<double>(), e0, 1e-15);
+  EXPECT_DOUBLE_EQ(j["rel_error_period_spread"].get<double>(), a.rel_error_period_spread);
 }
 
 TEST(RunAnalysis, WindowSelectsTheFittedSamples) {

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <numbers>
+#include <span>
 #include <sstream>
 
 #include "meniscus/analysis/theory.hpp"
@@ -81,6 +83,37 @@ double max_relative_change(const std::vector<double>& x) {
   return worst;
 }
 
+// RunAnalysis::period_fits: the damped cosine over [t0 + k T, t0 + (k + 1) T) for each whole
+// period T = 2 pi / omega of the window's fit.
+void fit_each_period(const std::vector<double>& ts, const std::vector<double>& signal,
+                     RunAnalysis& a) {
+  const double period = 2.0 * std::numbers::pi / a.fit->omega;
+  const std::size_t whole = static_cast<std::size_t>((ts.back() - ts.front()) / period);
+  if (whole < 2) return;
+  std::size_t begin = 0;
+  for (std::size_t k = 0; k < whole; ++k) {
+    const double from = ts.front() + static_cast<double>(k) * period, to = from + period;
+    std::size_t end = begin;
+    while (end < ts.size() && ts[end] < to) ++end;
+    try {
+      const DampedFit f = fit_damped_cosine(std::span(ts).subspan(begin, end - begin),
+                                            std::span(signal).subspan(begin, end - begin));
+      a.period_fits.push_back({from, to, f.omega, f.gamma});
+    } catch (const std::invalid_argument& e) {
+      a.notes.push_back(fmt::format("period {} ({:.6g} .. {:.6g} s) not fitted: {}", k + 1, from,
+                                    to, e.what()));
+    }
+    begin = end;
+  }
+  const std::size_t n = a.period_fits.size();
+  if (n < 2 || !(a.omega_theory > 0.0)) return;
+  double mean = 0.0, square = 0.0;
+  for (const auto& p : a.period_fits) mean += p.omega / a.omega_theory - 1.0;
+  mean /= static_cast<double>(n);
+  for (const auto& p : a.period_fits) square += std::pow(p.omega / a.omega_theory - 1.0 - mean, 2);
+  a.rel_error_period_spread = std::sqrt(square / static_cast<double>(n - 1));
+}
+
 void fit_window(const DiagnosticsTable& t, const AnalysisOptions& o, RunAnalysis& a) {
   const auto& time = t.column("time");
   const auto& xx = t.column("moment_xx");
@@ -103,7 +136,9 @@ void fit_window(const DiagnosticsTable& t, const AnalysisOptions& o, RunAnalysis
     if (!a.fit->converged) a.notes.push_back("the damped fit stopped before converging");
   } catch (const std::invalid_argument& e) {
     a.fit_error = e.what();
+    return;
   }
+  fit_each_period(ts, signal, a);
 }
 
 }  // namespace
@@ -280,6 +315,17 @@ nlohmann::json analysis_json(const RunAnalysis& a) {
   j["fit_rms_relative"] = fitted(&DampedFit::rms_relative);
   j["fit_converged"] = a.fit ? nlohmann::json(a.fit->converged) : nlohmann::json(nullptr);
   j["fit_error"] = a.fit ? nlohmann::json(nullptr) : nlohmann::json(a.fit_error);
+  nlohmann::json periods = nlohmann::json::array();
+  for (const auto& p : a.period_fits) {
+    periods.push_back({{"from", num(p.from)},
+                       {"to", num(p.to)},
+                       {"omega", num(p.omega)},
+                       {"rel_error", num(a.omega_theory > 0.0 ? p.omega / a.omega_theory - 1.0
+                                                              : kNaN)},
+                       {"damping_rate", num(p.gamma)}});
+  }
+  j["period_fits"] = periods;
+  j["rel_error_period_spread"] = num(a.rel_error_period_spread);
   j["max_aspect_ratio"] = num(a.max_aspect_ratio);
   j["max_aspect_ratio_time"] = num(a.max_aspect_ratio_time);
   j["mass_drift"] = num(a.mass_drift);

@@ -70,6 +70,19 @@ struct RunAnalysis {
   double omega_theory = 0.0, damping_rate_theory = 0.0;
   std::optional<DampedFit> fit;
   std::string fit_error;
+  // The same fit over each whole period of the window in turn (period 2 pi / fit->omega, from
+  // the window's start; none when the window holds fewer than two). omega wanders from period
+  // to period by far more than fit->omega_sigma, the least-squares uncertainty that takes the
+  // residual for white noise (docs/validation.md, ninth stop): the spread is the honest measure
+  // of how well one run fixes omega.
+  struct PeriodFit {
+    double from = 0.0, to = 0.0;  // s
+    double omega = 0.0;           // rad/s
+    double gamma = 0.0;           // 1/s
+  };
+  std::vector<PeriodFit> period_fits;
+  // Sample standard deviation of the periods' omega / omega_theory - 1 (NaN below two periods).
+  double rel_error_period_spread = std::numeric_limits<double>::quiet_NaN();
   // Shape and conservation over the whole record.
   double max_aspect_ratio = 0.0;         // largest extent / smallest extent, max over rows
   double max_aspect_ratio_time = 0.0;    // s

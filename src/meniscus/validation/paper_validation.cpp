@@ -791,7 +791,10 @@ void md_frequency(std::string& md, const PaperValidation& v) {
       "whole record, with its 1-sigma uncertainty; the theory is Rayleigh's with R from the "
       "first row's volume (as `meniscus analyze`), the viscous rate the irrotational one "
       "(2D 2 n (n - 1) nu / R^2, 3D (n - 1)(2n + 1) nu / R^2). The paper gives only the largest "
-      "relative error per resolution.\n\n",
+      "relative error per resolution. \"Each whole period alone\" is the relative error of the "
+      "same fit over each whole period of the record in turn (`meniscus analyze`): omega wanders "
+      "from period to period by far more than the fit's +-, which takes the residual for white "
+      "noise.\n\n",
       v.options.periods_2d, v.options.periods_3d);
   for (const FrequencyGroup& g : frequency_groups()) {
     if (!has_group(v, g.group)) continue;
@@ -799,9 +802,9 @@ void md_frequency(std::string& md, const PaperValidation& v) {
     md += fmt::format("### {}\n\n", frequency_label(g, runs));
     md +=
         "| sigma (N/m) | omega fit (rad/s) | +- | omega theory (rad/s) | rel. error | "
-        "damping fit (1/s) | +- | viscous theory (1/s) | periods | particles | wall (s) | "
-        "status |\n";
-    md += "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+        "each whole period alone | damping fit (1/s) | +- | viscous theory (1/s) | periods | "
+        "particles | wall (s) | status |\n";
+    md += "|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|\n";
     for (const PaperRunResult* r : runs) {
       const bool fit = r->completed && r->analysis && r->analysis->fit;
       const DampedFit* f = fit ? &*r->analysis->fit : nullptr;
@@ -810,11 +813,19 @@ void md_frequency(std::string& md, const PaperValidation& v) {
         status +=
             "; no frequency: " + shorten(r->analysis ? r->analysis->fit_error : r->analysis_error);
       }
-      md += fmt::format("| {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+      std::string periods;
+      if (fit) {
+        for (const auto& p : r->analysis->period_fits) {
+          periods += (periods.empty() ? "" : " / ") +
+                     num(p.omega / r->analysis->omega_theory - 1.0, "{:+.4f}");
+        }
+      }
+      md += fmt::format("| {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                         r->spec.surface_tension, f ? num(f->omega, "{:.2f}") : "-",
                         f ? num(f->omega_sigma, "{:.2g}") : "-",
                         r->analysis ? num(r->analysis->omega_theory, "{:.2f}") : "-",
                         fit ? num(r->analysis->rel_error(), "{:+.4f}") : "-",
+                        periods.empty() ? "-" : periods,
                         f ? num(f->gamma, "{:.3g}") : "-", f ? num(f->gamma_sigma, "{:.2g}") : "-",
                         r->analysis ? num(r->analysis->damping_rate_theory, "{:.3g}") : "-",
                         f ? num(f->periods, "{:.2f}") : "-",
