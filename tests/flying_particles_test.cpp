@@ -78,13 +78,16 @@ TEST(FlyingParticles, ThreeDimensionsAndAParticleVeryFarAway) {
 
 TEST(FlyingParticles, LastFrameOfAFolderAndMalformedFrames) {
   const TempDir dir;
-  EXPECT_FALSE(last_csv_frame(dir.path()).has_value());
+  EXPECT_TRUE(csv_frames(dir.path()).empty());
   fs::create_directories(dir / "frames");
   for (const char* name : {"000002.csv", "000010.csv", "000009.csv", "000011.vtu", "notes.csv"})
     std::ofstream(dir / "frames" / name) << frame_2d(2, 1.0, false);
-  ASSERT_TRUE(last_csv_frame(dir.path()).has_value());
-  EXPECT_EQ(last_csv_frame(dir.path())->filename(), "000010.csv");
-  EXPECT_EQ(read_frame_positions(*last_csv_frame(dir.path())).size(), 8u);
+  const std::vector<fs::path> frames = csv_frames(dir.path());
+  ASSERT_EQ(frames.size(), 3u);  // numbered CSV frames only, in order
+  EXPECT_EQ(frames[0].filename(), "000002.csv");
+  EXPECT_EQ(frames[1].filename(), "000009.csv");
+  EXPECT_EQ(frames.back().filename(), "000010.csv");
+  EXPECT_EQ(read_frame_positions(frames.back()).size(), 8u);
   EXPECT_THROW(read_frame_positions(dir / "frames" / "none.csv"), std::runtime_error);
 
   const auto message = [](const std::string& text) {

@@ -12,6 +12,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "meniscus/core/fibonacci_sphere.hpp"
 #include "meniscus/core/vector.hpp"
 
 namespace meniscus {
@@ -56,13 +57,10 @@ FramePositions drop_3d(double half_width, Inside inside, Outline outline, int su
         if (inside(x, y, z)) add(f, {x, y, z}, false);
   std::mt19937 random(11);
   std::uniform_real_distribution<double> jitter(-scatter * kDx, scatter * kDx);
-  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-  for (int k = 0; k < surface; ++k) {
-    const double z = 1.0 - (2.0 * k + 1.0) / surface, s = std::sqrt(1.0 - z * z);
-    const Vec<3> u(s * std::cos(golden * k), s * std::sin(golden * k), z);
+  fibonacci_sphere(static_cast<std::size_t>(surface), [&](const Vec<3>& u) {
     const Vec<3> x = (outline(u) + jitter(random)) * u;
     add(f, {x.x(), x.y(), x.z()}, true);
-  }
+  });
   return f;
 }
 

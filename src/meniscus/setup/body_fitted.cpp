@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "meniscus/core/fibonacci_sphere.hpp"
 #include "meniscus/core/particles.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"
 #include "meniscus/neighbours/cell_list.hpp"
@@ -81,7 +82,7 @@ void append_layer(std::vector<Vec<Dim>>& points, long k, double r, double dx) {
     }
   } else {
     const long n = std::max(1L, std::lround(4.0 * pi * r * r / (dx * dx)));  // dx^2 each
-    const double golden = pi * (3.0 - std::sqrt(5.0));
+    const double golden = kGoldenAngle;
     // A different orientation per shell, so that poles and seams do not line up radially.
     const Eigen::Matrix3d turn =
         (Eigen::AngleAxisd(static_cast<double>(k) * golden, Eigen::Vector3d::UnitZ()) *

@@ -4,22 +4,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "meniscus/core/fibonacci_sphere.hpp"
 #include "meniscus/surface/sample_layouts.hpp"
 
 namespace meniscus {
 namespace {
-
-// Golden-spiral (Fibonacci) points on the unit sphere: n points, each with area 4 pi / n.
-template <class Emit>
-void fibonacci_sphere(std::size_t n, Emit&& emit) {
-  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-  for (std::size_t k = 0; k < n; ++k) {
-    const double z = 1.0 - (2.0 * static_cast<double>(k) + 1.0) / static_cast<double>(n);
-    const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const double phi = golden * static_cast<double>(k);
-    emit(Vec<3>(s * std::cos(phi), s * std::sin(phi), z));
-  }
-}
 
 SampleSet<3> shell_ball(std::size_t n) {
   SampleSet<3> set;
@@ -33,7 +22,7 @@ SampleSet<3> shell_ball(std::size_t n) {
   fibonacci_sphere(n, [&](const Vec<3>& x) { add(x, Truth::kSurface); });
   // Inner shells at 1 - k d, each turned by its own rotation so that no two shells put their
   // spiral points along the same radii.
-  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  const double golden = kGoldenAngle;
   for (int k = 1;; ++k) {
     const double r = 1.0 - k * d;
     if (r < 0.5 * d) {

@@ -159,12 +159,6 @@ std::vector<fs::path> csv_frames(const fs::path& run_dir) {
   return out;
 }
 
-std::optional<fs::path> last_csv_frame(const fs::path& run_dir) {
-  std::vector<fs::path> frames = csv_frames(run_dir);
-  if (frames.empty()) return std::nullopt;
-  return std::move(frames.back());
-}
-
 FlyingParticles count_flying_particles(const FramePositions& frame, double spacing,
                                        double radius_in_spacings) {
   if (!(spacing > 0.0) || !(radius_in_spacings > 0.0)) {

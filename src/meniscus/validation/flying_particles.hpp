@@ -6,7 +6,6 @@
 #include <cstddef>
 #include <filesystem>
 #include <limits>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -39,8 +38,6 @@ FramePositions read_frame_positions(const std::filesystem::path& file);
 
 // The frame files DIR/frames/NNNNNN.csv in the order of their numbers (none: empty).
 std::vector<std::filesystem::path> csv_frames(const std::filesystem::path& run_dir);
-// The frame file with the highest number in DIR/frames (NNNNNN.csv), or nothing.
-std::optional<std::filesystem::path> last_csv_frame(const std::filesystem::path& run_dir);
 
 struct FlyingParticles {
   std::size_t particles = 0;

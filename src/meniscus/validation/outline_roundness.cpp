@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "meniscus/core/fibonacci_sphere.hpp"
 #include "meniscus/core/vector.hpp"
 
 namespace meniscus {
@@ -49,13 +50,7 @@ std::vector<Vec<Dim>> spread_directions() {
       out.push_back(Vec<2>(std::cos(t), std::sin(t)));
     }
   } else {
-    constexpr int n = 20000;
-    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-    for (int k = 0; k < n; ++k) {
-      const double z = 1.0 - (2.0 * k + 1.0) / n;
-      const double s = std::sqrt(1.0 - z * z);
-      out.push_back(Vec<3>(s * std::cos(golden * k), s * std::sin(golden * k), z));
-    }
+    fibonacci_sphere(20000, [&](const Vec<3>& u) { out.push_back(u); });
   }
   return out;
 }
@@ -85,31 +80,34 @@ OutlineRoundness fit(const FramePositions& frame, int degree) {
         surface.size(), 3 * exponents.size()));
   }
   const auto rows = static_cast<Eigen::Index>(surface.size());
+  // The surface particles' radii about `centre` and their unit directions (one per column).
+  Eigen::VectorXd radius(rows);
+  Eigen::Matrix<double, Dim, Eigen::Dynamic> direction(Dim, rows);
+  const auto sample = [&] {
+    for (Eigen::Index k = 0; k < rows; ++k) {
+      const Vec<Dim> x = at(surface[static_cast<std::size_t>(k)]) - centre;
+      radius[k] = x.norm();
+      direction.col(k) = x / radius[k];
+    }
+  };
   // The centre the outline is round about: a shift s of the centre adds s . u to r(u), so the
   // centre moves by the degree-1 part of r until that part is gone (from the centroid of all
   // particles, which particles' differing masses or a lattice's edge can put off by a fraction
   // of a spacing: 2 % of aspect ratio at R = 16 dx).
   for (int pass = 0; pass < 20; ++pass) {
-    Eigen::MatrixXd lin(rows, Dim + 1);
-    Eigen::VectorXd rad(rows);
-    for (Eigen::Index k = 0; k < rows; ++k) {
-      const Vec<Dim> x = at(surface[static_cast<std::size_t>(k)]) - centre;
-      rad[k] = x.norm();
-      lin(k, 0) = 1.0;
-      lin.row(k).tail<Dim>() = (x / rad[k]).transpose();
-    }
-    const Vec<Dim> shift = lin.colPivHouseholderQr().solve(rad).template tail<Dim>();
+    sample();
+    Eigen::MatrixXd linear(rows, Dim + 1);
+    linear.col(0).setOnes();
+    linear.rightCols<Dim>() = direction.transpose();
+    const Vec<Dim> shift = linear.colPivHouseholderQr().solve(radius).template tail<Dim>();
     centre += shift;
-    if (shift.norm() < 1e-9 * rad.mean()) break;
+    if (shift.norm() < 1e-9 * radius.mean()) break;
   }
+  sample();
   Eigen::MatrixXd a(rows, functions);
-  Eigen::VectorXd radius(rows);
   for (Eigen::Index k = 0; k < rows; ++k) {
-    const Vec<Dim> x = at(surface[static_cast<std::size_t>(k)]) - centre;
-    radius[k] = x.norm();
-    const Vec<Dim> u = x / radius[k];
     for (Eigen::Index f = 0; f < functions; ++f)
-      a(k, f) = monomial<Dim>(u, exponents[static_cast<std::size_t>(f)]);
+      a(k, f) = monomial<Dim>(direction.col(k), exponents[static_cast<std::size_t>(f)]);
   }
   const Eigen::VectorXd c = a.colPivHouseholderQr().solve(radius);
   r.residual_rms = std::sqrt((a * c - radius).squaredNorm() / static_cast<double>(rows));
