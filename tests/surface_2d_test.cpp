@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "meniscus/core/particles.hpp"
@@ -116,6 +118,70 @@ TEST(Surface2DArcs, SweepWrapsAndToleratesTouchingArcs) {
   ASSERT_TRUE(covered_arc(V(0.0, -1.0), 1.0, a));  // theta = 3 pi / 2, a = pi / 3
   EXPECT_NEAR(a.begin, 1.5 * kPi - kPi / 3, 1e-14);
   EXPECT_NEAR(a.end, 1.5 * kPi + kPi / 3, 1e-14);
+}
+
+// The certificate only ever answers "covered", and only where the sweep says so too; it
+// leaves thin overlaps to the sweep.
+TEST(Surface2DArcs, CertificateNeverChangesAResult) {
+  const ArcCertificate certificate;
+  // Four neighbours at right angles whose arcs of half-width a just fail to meet, then just
+  // overlap (by 2e-3 rad): the sweep says surface, then covered; the certificate says covered
+  // for neither (the samples halfway between two neighbours are not held with its margin).
+  for (const double a : {0.25 * kPi - 1e-4, 0.25 * kPi + 1e-3}) {
+    const double d = 2.0 * std::cos(a);
+    const std::vector<V> p = {V(0, 0), V(d, 0), V(0, d), V(-d, 0), V(0, -d)};
+    const std::vector<std::uint32_t> row = {1, 2, 3, 4};
+    std::vector<Arc> arcs;
+    EXPECT_EQ(particle_coverage(p, 0, row, 1.0, arcs).covered, a > 0.25 * kPi);
+    EXPECT_FALSE(certificate.covered(p, 0, row, 1.0));
+  }
+
+  // Lattices, jittered lattices and the sample discs at every radius of the lattice tests.
+  std::vector<std::pair<std::string, ParticleStore<2>>> layouts;
+  layouts.emplace_back("square", make_store(square_block(24, 24, 1.0), 1.0));
+  {
+    std::vector<V> hex;
+    for (int j = 0; j < 24; ++j)
+      for (int i = 0; i < 24; ++i) hex.emplace_back(i + 0.5 * (j % 2), j * std::sqrt(0.75));
+    layouts.emplace_back("hexagonal", make_store(hex, 1.0));
+  }
+  for (const double jitter : {0.05, 0.10, 0.20, 0.30}) {
+    std::mt19937_64 rng(7);
+    auto points = square_block(24, 24, 1.0);
+    for (V& x : points) {
+      const double u = uniform(rng);
+      x += jitter * V(u, uniform(rng));
+    }
+    layouts.emplace_back("jitter " + std::to_string(jitter), make_store(points, 1.0));
+  }
+  for (const Layout layout : {Layout::kShell, Layout::kLattice}) {
+    auto set = sample_ball<2>(layout, 120);
+    // The sample discs have h = d = 2 pi / 120; scaled to d = 1 like the blocks.
+    for (V& x : set.store.position) x /= set.spacing;
+    layouts.emplace_back(layout == Layout::kShell ? "shell disc" : "lattice disc", set.store);
+  }
+  std::vector<Arc> arcs;
+  for (const double r : kRadii) {
+    std::size_t certified = 0, interior = 0;
+    for (const auto& [name, store] : layouts) {
+      CellList<2> cells;
+      cells.build(store.position, store.owned, list_radius(r, 1.0));
+      for (std::size_t i = 0; i < store.owned; ++i) {
+        const bool exact = particle_coverage(store.position, i, cells.neighbours(i), r, arcs).covered;
+        const bool proved = certificate.covered(store.position, i, cells.neighbours(i), r);
+        ASSERT_TRUE(exact || !proved) << name << ", r " << r << ", particle " << i;
+        certified += proved;
+        interior += exact;
+      }
+    }
+    std::printf("  certificate, r = %.2f h: %zu of %zu covered particles proved covered\n", r,
+                certified, interior);
+    // Above r = h every covered particle of these layouts has wide overlaps: the certificate
+    // must spare the sweep nearly all of them, or it is not worth its cost.
+    if (r >= 1.0) {
+      EXPECT_GT(certified, 0.95 * static_cast<double>(interior)) << "r " << r;
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

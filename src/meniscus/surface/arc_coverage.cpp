@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace meniscus {
 
@@ -59,6 +60,48 @@ ArcCoverage particle_coverage(std::span<const Vec<2>> positions, std::size_t i,
     if (covered_arc(positions[j] - positions[i], radius, arc)) buffer.push_back(arc);
   }
   return sweep_arcs(buffer);
+}
+
+ArcCertificate::ArcCertificate() {
+  for (int k = 0; k < kSamples; ++k) {
+    const double theta = kTwoPi * k / kSamples;
+    cos_[static_cast<std::size_t>(k)] = std::cos(theta);
+    sin_[static_cast<std::size_t>(k)] = std::sin(theta);
+  }
+  // Half the spacing of the samples, and a margin far above the rounding of their angles.
+  const double delta = 0.5 * kTwoPi / kSamples + 1e-9;
+  cos_delta_ = std::cos(delta);
+  sin_delta_ = std::sin(delta);
+}
+
+bool ArcCertificate::covered(std::span<const Vec<2>> positions, std::size_t i,
+                             std::span<const std::uint32_t> neighbours, double radius) const {
+  // Per sample, the largest v . (x_j - x_i) - threshold_j over the neighbours: positive where
+  // some neighbour holds the sample's arc.
+  std::array<double, kSamples> best;
+  best.fill(-std::numeric_limits<double>::infinity());
+  const double two_r = 2.0 * radius;
+  const Vec<2> centre = positions[i];
+  for (const std::uint32_t j : neighbours) {
+    const Vec<2> offset = positions[j] - centre;
+    const double d2 = offset.squaredNorm();
+    if (d2 >= two_r * two_r) continue;
+    const double d = std::sqrt(d2);
+    const double cos_a = d / two_r;
+    // A coincident neighbour covers nothing definite; an arc no wider than delta holds no sample.
+    if (d <= kCoincidentFraction * radius || cos_a >= cos_delta_) continue;
+    const double sin_a = std::sqrt(1.0 - cos_a * cos_a);
+    // v . u_j > cos(a - delta), times d.
+    const double threshold = (cos_a * cos_delta_ + sin_a * sin_delta_ + 1e-12) * d;
+    const double ox = offset.x(), oy = offset.y();
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kSamples); ++k) {
+      best[k] = std::max(best[k], cos_[k] * ox + sin_[k] * oy - threshold);
+    }
+  }
+  for (const double b : best) {
+    if (!(b > 0.0)) return false;
+  }
+  return true;
 }
 
 }  // namespace meniscus

@@ -5,6 +5,7 @@
 // theta, covers the arc (theta - a, theta + a) of that circle with a = acos(d / 2r): the part of
 // i's circle inside j's circle. i is inside the fluid when the arcs cover [0, 2 pi) (Eq 8).
 // The sweep is exact up to kArcGapTolerance and does not depend on the order of the neighbours.
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -53,6 +54,27 @@ ArcCoverage sweep_arcs(std::span<Arc> arcs, double tolerance = kArcGapTolerance)
 ArcCoverage particle_coverage(std::span<const Vec<2>> positions, std::size_t i,
                               std::span<const std::uint32_t> neighbours, double radius,
                               std::vector<Arc>& buffer);
+
+// Cheap proof that a particle is covered, tried before the sweep: kSamples directions
+// 2 pi / kSamples apart, each standing for the arc of half-width delta = pi / kSamples about it
+// (plus a margin), so that their arcs tile the circle. When each sample's arc lies inside one
+// neighbour's covered arc (angle to the neighbour below a - delta, with a slack of 1e-12 in its
+// cosine), the neighbours cover the circle and the sweep would find no gap either. It only
+// ever answers "covered": a particle it does not prove covered goes to the sweep, so the flags,
+// directions and exposures are those of the sweep alone (tests/surface_2d_test.cpp). It needs
+// two square roots per neighbour where the sweep needs an atan2, an acos and a sort, and its
+// loop over the samples has no branch.
+class ArcCertificate {
+ public:
+  static constexpr int kSamples = 32;
+  ArcCertificate();
+  bool covered(std::span<const Vec<2>> positions, std::size_t i,
+               std::span<const std::uint32_t> neighbours, double radius) const;
+
+ private:
+  std::array<double, kSamples> cos_{}, sin_{};  // the sample directions
+  double cos_delta_ = 1.0, sin_delta_ = 0.0;
+};
 
 // The unit vector at angle theta.
 inline Vec<2> direction_of(double theta) { return Vec<2>(std::cos(theta), std::sin(theta)); }

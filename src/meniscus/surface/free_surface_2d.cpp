@@ -29,6 +29,7 @@ struct SurfaceWorkspace<2> {
   };
   std::vector<Thread> threads;
   std::vector<FitStatus> status;
+  ArcCertificate certificate;  // proves most interior particles covered before the sweep
   std::vector<Vec<2>> face;  // detection directions, read by the neighbours' fits
   FarSurfaceNeighbours<2> far;  // kLeastSquares' stencil reaches beyond the lists' 2h
 
@@ -121,6 +122,12 @@ void FreeSurface<2>::detect(ParticleStore<2>& store, const CellList<2>& cells) {
 #pragma omp for schedule(static)
     for (std::ptrdiff_t k = 0; k < owned; ++k) {
       const auto i = static_cast<std::size_t>(k);
+      if (work_->certificate.covered(positions, i, cells.neighbours(i), r)) {
+        store.surface[i] = 0;
+        store.exposure[i] = 0.0;
+        store.normal[i] = Vec<2>::Zero();
+        continue;
+      }
       const ArcCoverage c = particle_coverage(positions, i, cells.neighbours(i), r, arcs);
       store.surface[i] = c.covered ? 0 : 1;
       store.exposure[i] = c.covered ? 0.0 : c.gap_total / flat_face_exposure_;
