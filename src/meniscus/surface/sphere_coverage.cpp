@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace meniscus {
 namespace {
@@ -11,6 +13,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // A cap is inside a larger one when the angle between axes plus its radius does not exceed the
 // larger radius; tested as u_j . u_k >= cos(a_j - a_k) - kContainSlack.
 constexpr double kContainSlack = 1e-12;
+constexpr double kHuge = 1e300;  // below any margin
 
 // Unit vectors e1, e2 with e1 x e2 = u, from the world axis least parallel to u.
 void rim_basis(const Vec<3>& u, Vec<3>& e1, Vec<3>& e2) {
@@ -29,6 +32,76 @@ Vec<3> rim_moment(const SphereCap& c, double p0, double p1) {
   const double cs = c.cos_a * c.sin_a;
   return -cs * ((std::sin(p1) - std::sin(p0)) * c.e1 + (std::cos(p0) - std::cos(p1)) * c.e2) +
          (c.sin_a * c.sin_a * (p1 - p0)) * c.axis;
+}
+
+// The cap that the sphere of a neighbour at offset dx, distance d, cuts from i's sphere of
+// directions; false when it covers no definite point (coincident or tangent sphere, or d >= 2 r).
+bool neighbour_cap(const Vec<3>& dx, double d, double radius, SphereCap& c) {
+  const double two_r = 2.0 * radius;
+  if (d < kCoverageCoincident * radius || d >= two_r) return false;
+  c.cos_a = d / two_r;
+  c.sin_a = std::sqrt(std::max(0.0, 1.0 - c.cos_a * c.cos_a));
+  if (c.sin_a < kCoverageGapTolerance) return false;  // tangent sphere
+  c.axis = dx / d;
+  return true;
+}
+
+// Raises best[k] to the largest margin v_k . u - cos(a - delta) over the caps of `caps` with
+// cos a >= min_cos_a: positive where one of them holds sample k's delta-ball. Branch-free over
+// the samples, so that it vectorises.
+void hold_samples(const CoverageCertificate& cert, std::span<const SphereCap> caps,
+                  double min_cos_a, double* best) {
+  const double cd = std::cos(cert.delta), sd = std::sin(cert.delta);
+  const std::size_t m = cert.x.size();
+  const double* x = cert.x.data();
+  const double* y = cert.y.data();
+  const double* z = cert.z.data();
+  for (const SphereCap& c : caps) {
+    // A cap no wider than delta holds no delta-ball.
+    if (c.cos_a < min_cos_a || c.cos_a >= cd) continue;
+    // The delta-ball about v lies in the cap iff angle(v, u) < a - delta.
+    const double threshold = c.cos_a * cd + c.sin_a * sd + 1e-12;
+    const double ux = c.axis.x(), uy = c.axis.y(), uz = c.axis.z();
+    for (std::size_t k = 0; k < m; ++k) {
+      best[k] = std::max(best[k], x[k] * ux + y[k] * uy + z[k] * uz - threshold);
+    }
+  }
+}
+
+bool all_held(const double* best, std::size_t m) {
+  for (std::size_t k = 0; k < m; ++k) {
+    if (!(best[k] > 0.0)) return false;
+  }
+  return true;
+}
+
+// True when each sample not yet held (best[k] <= 0) lies, with its delta-ball, inside one of the
+// caps with cos a >= min_cos_a. Sample by sample, stopping at the first one no cap holds: on a
+// surface particle that comes soon, and the remaining samples of an interior one are few.
+// `threshold` is scratch for one value per cap.
+bool remaining_held(const CoverageCertificate& cert, std::span<const SphereCap> caps,
+                    double min_cos_a, const double* best, double* threshold) {
+  const double cd = std::cos(cert.delta), sd = std::sin(cert.delta);
+  for (std::size_t k = 0; k < caps.size(); ++k) {
+    const SphereCap& c = caps[k];
+    threshold[k] = c.cos_a >= min_cos_a && c.cos_a < cd ? c.cos_a * cd + c.sin_a * sd + 1e-12
+                                                        : 2.0;  // 2: holds nothing
+  }
+  std::size_t last = 0;  // the cap that held the previous sample: neighbours share caps
+  for (std::size_t q = 0; q < cert.directions.size(); ++q) {
+    if (best[q] > 0.0) continue;
+    const Vec<3>& v = cert.directions[q];
+    if (v.dot(caps[last].axis) > threshold[last]) continue;
+    bool held = false;
+    for (std::size_t k = 0; k < caps.size() && !held; ++k) {
+      if (v.dot(caps[k].axis) > threshold[k]) {
+        held = true;
+        last = k;
+      }
+    }
+    if (!held) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -73,16 +146,28 @@ CoverageCertificate CoverageCertificate::geodesic(int frequency) {
   // Every point of a spherical triangle lies within its circumradius of a vertex; the margin
   // absorbs the rounding of the grid and of the dot products.
   c.delta = largest + 1e-6;
+  if (c.directions.size() > kMaxCertificateDirections) {
+    throw std::invalid_argument("coverage certificate: frequency " + std::to_string(frequency) +
+                                " gives more directions than the scratch holds");
+  }
+  for (const Vec<3>& v : c.directions) {
+    c.x.push_back(v.x());
+    c.y.push_back(v.y());
+    c.z.push_back(v.z());
+  }
   return c;
 }
 
 void SphereCoverageScratch::reserve(std::size_t neighbours) {
+  if (best.size() < kMaxCertificateDirections) best.resize(kMaxCertificateDirections);
   if (caps.size() < neighbours) {
     // A quarter to spare: a drop that compresses a little does not reallocate every step.
     const std::size_t n = neighbours + neighbours / 4;
     caps.resize(n);
-    certify.resize(n);
+    near.resize(n);
+    threshold.resize(n);
     kept.resize(n);
+    for (auto* v : {&kx, &ky, &kz, &kcos, &bc, &bs, &rhs}) v->resize(n);
     order.resize(n);
     arcs.resize(2 * n);
   }
@@ -93,44 +178,36 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
                                SphereCoverageScratch& s, const CoverageCertificate* cert) {
   CoverageResult result;
   const double two_r = 2.0 * radius;
+  const bool near_first = cert != nullptr && cert->near_fraction > 0.0;
+  if (cert != nullptr) std::fill(s.best.begin(), s.best.begin() + cert->x.size(), -kHuge);
+  if (near_first) {
+    // Most interior particles: proved covered by their nearest neighbours alone, before the caps
+    // of the farther ones (the larger part of a list to 2 r) are built at all.
+    const double near = cert->near_fraction * two_r;
+    std::size_t n = 0;
+    for (const std::uint32_t j : neighbours) {
+      const Vec<3> dx = positions[j] - centre;
+      const double d2 = dx.squaredNorm();
+      if (d2 < near * near && neighbour_cap(dx, std::sqrt(d2), radius, s.near[n])) ++n;
+    }
+    hold_samples(*cert, std::span(s.near.data(), n), -1.0, s.best.data());
+    if (all_held(s.best.data(), cert->x.size())) {
+      result.uncovered = false;
+      result.certified = true;
+      return result;
+    }
+  }
   std::size_t n = 0;
   for (const std::uint32_t j : neighbours) {
     const Vec<3> dx = positions[j] - centre;
-    const double d = dx.norm();
-    if (d < kCoverageCoincident * radius || d >= two_r) continue;
-    SphereCap& c = s.caps[n];
-    c.cos_a = d / two_r;
-    c.sin_a = std::sqrt(std::max(0.0, 1.0 - c.cos_a * c.cos_a));
-    if (c.sin_a < kCoverageGapTolerance) continue;  // tangent sphere
-    c.axis = dx / d;
-    ++n;
+    if (neighbour_cap(dx, dx.norm(), radius, s.caps[n])) ++n;
   }
   if (n == 0) return result;  // no neighbour: uncovered, no direction
-
   if (cert != nullptr) {
-    const double cd = std::cos(cert->delta), sd = std::sin(cert->delta);
-    for (std::size_t k = 0; k < n; ++k) {
-      const SphereCap& c = s.caps[k];
-      // The delta-ball about v lies in cap k iff angle(v, u_k) < a_k - delta.
-      s.certify[k] = c.cos_a < cd ? c.cos_a * cd + c.sin_a * sd + 1e-12 : 2.0;
-    }
-    std::size_t last = 0;  // the cap that held the previous sample: neighbours share caps
-    bool all = true;
-    for (const Vec<3>& v : cert->directions) {
-      if (v.dot(s.caps[last].axis) > s.certify[last]) continue;
-      bool held = false;
-      for (std::size_t k = 0; k < n && !held; ++k) {
-        if (v.dot(s.caps[k].axis) > s.certify[k]) {
-          held = true;
-          last = k;
-        }
-      }
-      if (!held) {
-        all = false;
-        break;
-      }
-    }
-    if (all) {
+    // The far caps join the near ones' margins (a cap at the boundary counted twice or not at
+    // all only weakens the proof, never makes a false one).
+    if (remaining_held(*cert, std::span(s.caps.data(), n),
+                       near_first ? cert->near_fraction : -1.0, s.best.data(), s.threshold.data())) {
       result.uncovered = false;
       result.certified = true;
       return result;
@@ -162,21 +239,35 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
   Vec<3> area = Vec<3>::Zero();  // vector area of the uncovered set, times -2
   double rim = 0.0;              // length of its boundary on the unit sphere
   bool uncovered = false;
+  // The kept caps by component, so that each rim meets all of them in one vectorised pass.
+  for (std::size_t k = 0; k < m; ++k) {
+    s.kx[k] = s.kept[k].axis.x();
+    s.ky[k] = s.kept[k].axis.y();
+    s.kz[k] = s.kept[k].axis.z();
+    s.kcos[k] = s.kept[k].cos_a;
+  }
   for (std::size_t j = 0; j < m; ++j) {
     const SphereCap& cj = s.kept[j];
+    // v(phi) . u_k = A + bc cos phi + bs sin phi > cos a_k, for every cap k at once.
+    {
+      const double ux = cj.axis.x(), uy = cj.axis.y(), uz = cj.axis.z();
+      const double e1x = cj.e1.x(), e1y = cj.e1.y(), e1z = cj.e1.z();
+      const double e2x = cj.e2.x(), e2y = cj.e2.y(), e2z = cj.e2.z();
+      for (std::size_t k = 0; k < m; ++k) {
+        const double a = cj.cos_a * (ux * s.kx[k] + uy * s.ky[k] + uz * s.kz[k]);
+        s.bc[k] = cj.sin_a * (e1x * s.kx[k] + e1y * s.ky[k] + e1z * s.kz[k]);
+        s.bs[k] = cj.sin_a * (e2x * s.kx[k] + e2y * s.ky[k] + e2z * s.kz[k]);
+        s.rhs[k] = s.kcos[k] - a;  // need rho cos(phi - psi) > rhs
+      }
+    }
     std::size_t na = 0;
     bool full = false;
     for (std::size_t k = 0; k < m && !full; ++k) {
       if (k == j) continue;
-      const SphereCap& ck = s.kept[k];
-      // v(phi) . u_k = A + bc cos phi + bs sin phi > cos a_k.
-      const double a = cj.cos_a * cj.axis.dot(ck.axis);
-      const double bc = cj.sin_a * cj.e1.dot(ck.axis);
-      const double bs = cj.sin_a * cj.e2.dot(ck.axis);
+      const double bc = s.bc[k], bs = s.bs[k], rhs = s.rhs[k];
       // Both tests squared, so the root is taken only for caps that cut the rim (most pairs do
       // not); the components are bounded by 1, so no hypot is needed against overflow.
       const double rho2 = bc * bc + bs * bs;
-      const double rhs = ck.cos_a - a;  // need rho cos(phi - psi) > rhs
       if (rhs >= 0.0 && rhs * rhs >= rho2) continue;  // rhs >= rho: rim j misses cap k
       if (rhs < 0.0 && rhs * rhs > rho2) {            // rhs < -rho: rim j inside cap k
         full = true;

@@ -49,8 +49,12 @@ struct RimArc {
 // Per-thread buffers, grown by reserve() before a parallel loop and never inside it.
 struct SphereCoverageScratch {
   std::vector<SphereCap> caps;
-  std::vector<double> certify;  // per cap: cos(a - delta), or > 1 when a <= delta
+  std::vector<SphereCap> near;  // the certificate's first try: the nearest neighbours' caps
+  std::vector<double> best;     // per certificate direction: its margin inside the best cap
+  std::vector<double> threshold;  // per cap: cos(a - delta), or 2 when it holds no sample
   std::vector<SphereCap> kept;
+  std::vector<double> kx, ky, kz, kcos;  // the kept caps' axes and cos a, by component
+  std::vector<double> bc, bs, rhs;       // one rim against every kept cap
   std::vector<std::uint32_t> order;
   std::vector<RimArc> arcs;
 
@@ -74,14 +78,21 @@ struct CoverageResult {
 // one cap, the caps cover the sphere, with margin, so the exact test would say covered too: the
 // filter only ever answers "interior", never changes a result (checked in
 // tests/surface_3d_test.cpp), and spares the O(Na^2) test for most interior particles.
+// It is tried first with the caps of the neighbours closer than near_fraction * 2 r alone: they
+// are the widest and usually cover the sphere by themselves, and a proof from some of the caps
+// is a proof for all of them. Only when that fails are all the caps built and tried.
 struct CoverageCertificate {
   std::vector<Vec<3>> directions;
+  std::vector<double> x, y, z;  // the same by component, for the vectorised test
   double delta = 0.0;  // radians
+  double near_fraction = 0.6;  // 0: no first try
   // Geodesic grid of the icosahedron with each edge cut into `frequency` parts.
   static CoverageCertificate geodesic(int frequency);
 };
 
 inline constexpr double kCoverageGapTolerance = 1e-6;
+// The most certificate directions the scratch holds: frequency 6 (362) and below.
+inline constexpr std::size_t kMaxCertificateDirections = 362;
 inline constexpr double kCoverageCoincident = 1e-12;
 
 // Coverage of the sphere of radius `radius` about `centre` by the spheres (same radius) of the
