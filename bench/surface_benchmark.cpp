@@ -14,8 +14,9 @@
 //
 // Reported per run: counters particles, surface_particles, threads, jitter_pct,
 // ns_per_particle (wall time / all particles), ns_per_surface_particle (wall time / surface
-// particles); in 3D also exact_test_fraction, the share of particles the coverage pre-filter
-// does not prove covered (surface ones included), which then take the exact O(Na^2) test.
+// particles); for detect also exact_test_fraction, the share of particles the coverage
+// pre-filter does not prove covered (surface ones included), which then take the exact test
+// (the arc sweep in 2D, the O(Na^2) rim test in 3D).
 // reconstruct's input (the surface flags and detection directions) is restored,
 // untimed, before each call, as the simulation calls it right after detect.
 // scripts/benchmark.sh runs this program and prints its table (docs/performance.md).
@@ -35,6 +36,7 @@
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/neighbours/cell_list.hpp"
 #include "meniscus/setup/fill.hpp"
+#include "meniscus/surface/arc_coverage.hpp"
 #include "meniscus/surface/free_surface.hpp"
 #include "meniscus/surface/sphere_coverage.hpp"
 
@@ -104,8 +106,20 @@ struct Input {
   std::vector<std::uint8_t> surface;  // detection result
   std::vector<Vec<Dim>> normal;       // detection directions
   std::size_t surface_count = 0;
-  double exact_test_fraction = 0.0;  // 3D: particles the pre-filter leaves to the exact test
+  double exact_test_fraction = 0.0;  // particles the pre-filter leaves to the exact test
 };
+
+// The pre-filter of FreeSurface<2>::detect (free_surface_2d.cpp), run alone to count the
+// particles it does not certify.
+inline double exact_test_fraction(const ParticleStore<2>& store, const CellList<2>& cells,
+                                  double r) {
+  const ArcCertificate certificate;
+  std::size_t exact = 0;
+  for (std::size_t i = 0; i < store.owned; ++i) {
+    exact += certificate.covered(store.position, i, cells.neighbours(i), r) ? 0 : 1;
+  }
+  return static_cast<double>(exact) / static_cast<double>(store.owned);
+}
 
 // The pre-filter of FreeSurface<3>::detect (free_surface_3d.cpp, kCertificateFrequency = 4),
 // run alone to count the particles it does not certify.
@@ -155,10 +169,8 @@ const Input<Dim>& input(std::int64_t n, ShapeKind shape, std::int64_t jitter_pct
   in->surface = in->store.surface;
   in->normal = in->store.normal;
   for (std::size_t i = 0; i < in->store.owned; ++i) in->surface_count += in->surface[i];
-  if constexpr (Dim == 3) {
-    in->exact_test_fraction = exact_test_fraction(
-        in->store, in->cells, in->params.detection_radius * in->params.smoothing_length);
-  }
+  in->exact_test_fraction = exact_test_fraction(
+      in->store, in->cells, in->params.detection_radius * in->params.smoothing_length);
   cached = std::move(in);
   return *cached;
 }
@@ -203,7 +215,7 @@ void surface_benchmark(benchmark::State& state) {
   state.counters["surface_particles"] = on_surface;
   state.counters["threads"] = threads;
   state.counters["jitter_pct"] = static_cast<double>(jitter_pct);
-  if (Dim == 3 && Op == kDetect) state.counters["exact_test_fraction"] = in.exact_test_fraction;
+  if (Op == kDetect) state.counters["exact_test_fraction"] = in.exact_test_fraction;
   state.counters["ns_per_particle"] = benchmark::Counter(
       particles * iterations * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["ns_per_surface_particle"] = benchmark::Counter(

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <stdexcept>
 #include <vector>
 
 #include "meniscus/neighbours/cell_list.hpp"
@@ -373,7 +374,10 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
     auto lat = sample_ball<3>(Layout::kLattice, 300);
     layouts.push_back({lat.store, lat.spacing});
   }
+  // As the detection uses it (the nearest caps tried first), and with all caps at once.
   const CoverageCertificate cert = CoverageCertificate::geodesic(4);
+  CoverageCertificate all_caps = cert;
+  all_caps.near_fraction = 0.0;
   std::size_t certified = 0, interior = 0, total = 0;
   for (double r : {0.87, kRadius, 1.4, 2.0}) {
     for (const Layout3& l : layouts) {
@@ -389,8 +393,13 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
             sphere_coverage(l.s.position[i], cells.neighbours(i), l.s.position, r * l.h, scratch);
         const CoverageResult b = sphere_coverage(l.s.position[i], cells.neighbours(i), l.s.position,
                                                  r * l.h, scratch, &cert);
+        const CoverageResult c = sphere_coverage(l.s.position[i], cells.neighbours(i),
+                                                 l.s.position, r * l.h, scratch, &all_caps);
         ASSERT_EQ(a.uncovered, b.uncovered) << "r " << r << " particle " << i;
         ASSERT_EQ(a.outward, b.outward);
+        ASSERT_EQ(a.rim_length, b.rim_length);
+        ASSERT_EQ(a.uncovered, c.uncovered) << "r " << r << " particle " << i;
+        ASSERT_EQ(a.outward, c.outward);
         certified += b.certified;
         interior += !a.uncovered;
         ++total;
@@ -402,6 +411,9 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
       "covered without the exact test (%zu tested)\n",
       degrees(cert.delta), certified, interior, total);
   EXPECT_GT(certified, interior / 2);
+  // The scratch holds the directions of frequency 6 at most.
+  EXPECT_EQ(CoverageCertificate::geodesic(6).directions.size(), kMaxCertificateDirections);
+  EXPECT_THROW(CoverageCertificate::geodesic(7), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------------------------
