@@ -75,35 +75,26 @@ void CellList<Dim>::bin(std::span<const V> positions, double radius) {
 
 template <int Dim>
 template <class Visit>
-void CellList<Dim>::for_each_candidate(std::span<const V> positions, std::size_t i,
-                                       Visit&& visit) const {
+void CellList<Dim>::for_each_candidate_range(std::size_t i, Visit&& visit) const {
   Eigen::Matrix<std::int64_t, Dim, 1> c;
   std::uint32_t linear = cell_of_[i];
   for (int d = 0; d < Dim; ++d) {
     c[d] = linear % dims_[d];
     linear /= dims_[d];
   }
-  const V xi = positions[i];
-  const double r2 = radius_ * radius_;
   // The cells x-1..x+1 of one (y, z) row are consecutive in the sorted arrays: one range each.
   const std::int64_t x_lo = std::max<std::int64_t>(c[0] - 1, 0);
   const std::int64_t x_hi = std::min(c[0] + 1, dims_[0] - 1);
-  auto scan_row = [&](std::int64_t row_first_cell) {
-    const std::uint32_t end = cell_start_[row_first_cell + (x_hi - x_lo) + 1];
-    for (std::uint32_t k = cell_start_[row_first_cell]; k < end; ++k) {
-      if ((sorted_position_[k] - xi).squaredNorm() < r2) {
-        const std::uint32_t j = sorted_[k];
-        if (j != i) visit(j);
-      }
-    }
+  auto row = [&](std::int64_t row_first_cell) {
+    visit(cell_start_[row_first_cell], cell_start_[row_first_cell + (x_hi - x_lo) + 1]);
   };
   if constexpr (Dim == 2) {
     for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
-      scan_row(y * dims_[0] + x_lo);
+      row(y * dims_[0] + x_lo);
   } else {
     for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims_[2] - 1); ++z)
       for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
-        scan_row((z * dims_[1] + y) * dims_[0] + x_lo);
+        row((z * dims_[1] + y) * dims_[0] + x_lo);
   }
 }
 
@@ -118,28 +109,44 @@ void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, doubl
   row_count_.resize(owned);
   const auto max_threads = static_cast<std::size_t>(omp_get_max_threads());
   if (thread_rows_.size() < max_threads) thread_rows_.resize(max_threads);
+  const double r2 = radius_ * radius_;
   std::size_t total = 0;
 #pragma omp parallel reduction(+ : total)
   {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = owned * t / threads, hi = owned * (t + 1) / threads;
+    // The buffer's size is its room; `used` entries hold rows. It only grows, so once the lists
+    // have reached their size no build allocates.
     std::vector<std::uint32_t>& rows = thread_rows_[t];
-    rows.clear();  // keeps its capacity: no allocation once the lists have reached their size
+    std::size_t used = 0;
     for (std::size_t i = lo; i < hi; ++i) {
-      const std::size_t start = rows.size();
-      for_each_candidate(positions, i, [&](std::uint32_t j) { rows.push_back(j); });
-      row_count_[i] = static_cast<std::uint32_t>(rows.size() - start);
+      std::size_t candidates = 0;
+      for_each_candidate_range(i, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+      if (used + candidates > rows.size()) rows.resize(std::max(2 * rows.size(), used + candidates));
+      const V xi = positions[i];
+      std::uint32_t* out = rows.data();
+      const std::size_t start = used;
+      // Every candidate is written and kept only when it is a neighbour: no branch to mispredict
+      // on the distance test, which passes for a small fraction of the candidates.
+      for_each_candidate_range(i, [&](std::uint32_t b, std::uint32_t e) {
+        for (std::uint32_t k = b; k < e; ++k) {
+          const std::uint32_t j = sorted_[k];
+          out[used] = j;
+          used += static_cast<std::size_t>(((sorted_position_[k] - xi).squaredNorm() < r2) & (j != i));
+        }
+      });
+      row_count_[i] = static_cast<std::uint32_t>(used - start);
     }
-    // Headroom for the next builds (compression adds pairs), taken now rather than mid-row.
-    if (rows.capacity() < rows.size() + rows.size() / 8) rows.reserve(rows.size() + rows.size() / 4);
+    // Headroom for the next builds (compression adds pairs).
+    if (rows.size() < used + used / 8) rows.resize(used + used / 4);
     // Pointers only once the buffer has stopped growing.
     const std::uint32_t* cursor = rows.data();
     for (std::size_t i = lo; i < hi; ++i) {
       row_begin_[i] = cursor;
       cursor += row_count_[i];
     }
-    total += rows.size();
+    total += used;
   }
   total_pairs_ = total;
 }
@@ -147,7 +154,7 @@ void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, doubl
 template <int Dim>
 std::size_t CellList<Dim>::bytes() const {
   std::size_t buffers = 0;
-  for (const auto& rows : thread_rows_) buffers += rows.capacity() * 4;
+  for (const auto& rows : thread_rows_) buffers += rows.capacity() * 4;  // room, not only rows
   return cell_of_.capacity() * 4 + cell_start_.capacity() * 4 + sorted_.capacity() * 4 +
          sorted_position_.capacity() * sizeof(V) + row_begin_.capacity() * sizeof(void*) +
          row_count_.capacity() * 4 + buffers;

@@ -53,8 +53,9 @@ class CellList {
 
  private:
   void bin(std::span<const V> positions, double radius);
+  // Calls visit(begin, end) for each range of sorted_ that holds candidates of particle i.
   template <class Visit>
-  void for_each_candidate(std::span<const V> positions, std::size_t i, Visit&& visit) const;
+  void for_each_candidate_range(std::size_t i, Visit&& visit) const;
 
   double radius_ = 0.0;
   double cell_size_ = 0.0;
