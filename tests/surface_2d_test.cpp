@@ -167,7 +167,8 @@ TEST(Surface2DArcs, CertificateNeverChangesAResult) {
       CellList<2> cells;
       cells.build(store.position, store.owned, list_radius(r, 1.0));
       for (std::size_t i = 0; i < store.owned; ++i) {
-        const bool exact = particle_coverage(store.position, i, cells.neighbours(i), r, arcs).covered;
+        const bool exact =
+            particle_coverage(store.position, i, cells.neighbours(i), r, arcs).covered;
         const bool proved = certificate.covered(store.position, i, cells.neighbours(i), r);
         ASSERT_TRUE(exact || !proved) << name << ", r " << r << ", particle " << i;
         certified += proved;

@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "meniscus/neighbours/cell_list.hpp"
@@ -393,8 +393,8 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
             sphere_coverage(l.s.position[i], cells.neighbours(i), l.s.position, r * l.h, scratch);
         const CoverageResult b = sphere_coverage(l.s.position[i], cells.neighbours(i), l.s.position,
                                                  r * l.h, scratch, &cert);
-        const CoverageResult c = sphere_coverage(l.s.position[i], cells.neighbours(i),
-                                                 l.s.position, r * l.h, scratch, &all_caps);
+        const CoverageResult c = sphere_coverage(l.s.position[i], cells.neighbours(i), l.s.position,
+                                                 r * l.h, scratch, &all_caps);
         ASSERT_EQ(a.uncovered, b.uncovered) << "r " << r << " particle " << i;
         ASSERT_EQ(a.outward, b.outward);
         ASSERT_EQ(a.rim_length, b.rim_length);

@@ -123,7 +123,8 @@ void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, doubl
     for (std::size_t i = lo; i < hi; ++i) {
       std::size_t candidates = 0;
       for_each_candidate_range(i, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
-      if (used + candidates > rows.size()) rows.resize(std::max(2 * rows.size(), used + candidates));
+      if (used + candidates > rows.size())
+        rows.resize(std::max(2 * rows.size(), used + candidates));
       const V xi = positions[i];
       std::uint32_t* out = rows.data();
       const std::size_t start = used;
@@ -133,7 +134,8 @@ void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, doubl
         for (std::uint32_t k = b; k < e; ++k) {
           const std::uint32_t j = sorted_[k];
           out[used] = j;
-          used += static_cast<std::size_t>(((sorted_position_[k] - xi).squaredNorm() < r2) & (j != i));
+          used +=
+              static_cast<std::size_t>(((sorted_position_[k] - xi).squaredNorm() < r2) & (j != i));
         }
       });
       row_count_[i] = static_cast<std::uint32_t>(used - start);

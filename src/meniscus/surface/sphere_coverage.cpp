@@ -46,6 +46,14 @@ bool neighbour_cap(const Vec<3>& dx, double d, double radius, SphereCap& c) {
   return true;
 }
 
+// v's delta-ball lies inside cap c iff angle(v, u) < a - delta, that is v . u > cos(a - delta):
+// that cosine plus a slack for rounding; 2 (never exceeded) for a cap no wider than delta or
+// with cos a < min_cos_a (one left to another pass).
+double hold_threshold(const SphereCap& c, double cos_delta, double sin_delta, double min_cos_a) {
+  if (c.cos_a < min_cos_a || c.cos_a >= cos_delta) return 2.0;
+  return c.cos_a * cos_delta + c.sin_a * sin_delta + 1e-12;
+}
+
 // Raises best[k] to the largest margin v_k . u - cos(a - delta) over the caps of `caps` with
 // cos a >= min_cos_a: positive where one of them holds sample k's delta-ball. Branch-free over
 // the samples, so that it vectorises.
@@ -57,10 +65,8 @@ void hold_samples(const CoverageCertificate& cert, std::span<const SphereCap> ca
   const double* y = cert.y.data();
   const double* z = cert.z.data();
   for (const SphereCap& c : caps) {
-    // A cap no wider than delta holds no delta-ball.
-    if (c.cos_a < min_cos_a || c.cos_a >= cd) continue;
-    // The delta-ball about v lies in the cap iff angle(v, u) < a - delta.
-    const double threshold = c.cos_a * cd + c.sin_a * sd + 1e-12;
+    const double threshold = hold_threshold(c, cd, sd, min_cos_a);
+    if (threshold > 1.0) continue;
     const double ux = c.axis.x(), uy = c.axis.y(), uz = c.axis.z();
     for (std::size_t k = 0; k < m; ++k) {
       best[k] = std::max(best[k], x[k] * ux + y[k] * uy + z[k] * uz - threshold);
@@ -82,11 +88,8 @@ bool all_held(const double* best, std::size_t m) {
 bool remaining_held(const CoverageCertificate& cert, std::span<const SphereCap> caps,
                     double min_cos_a, const double* best, double* threshold) {
   const double cd = std::cos(cert.delta), sd = std::sin(cert.delta);
-  for (std::size_t k = 0; k < caps.size(); ++k) {
-    const SphereCap& c = caps[k];
-    threshold[k] = c.cos_a >= min_cos_a && c.cos_a < cd ? c.cos_a * cd + c.sin_a * sd + 1e-12
-                                                        : 2.0;  // 2: holds nothing
-  }
+  for (std::size_t k = 0; k < caps.size(); ++k)
+    threshold[k] = hold_threshold(caps[k], cd, sd, min_cos_a);
   std::size_t last = 0;  // the cap that held the previous sample: neighbours share caps
   for (std::size_t q = 0; q < cert.directions.size(); ++q) {
     if (best[q] > 0.0) continue;
@@ -204,10 +207,10 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
   }
   if (n == 0) return result;  // no neighbour: uncovered, no direction
   if (cert != nullptr) {
-    // The far caps join the near ones' margins (a cap at the boundary counted twice or not at
-    // all only weakens the proof, never makes a false one).
-    if (remaining_held(*cert, std::span(s.caps.data(), n),
-                       near_first ? cert->near_fraction : -1.0, s.best.data(), s.threshold.data())) {
+    // The far caps hold what the near ones left. A cap on the boundary between the two passes
+    // may be used twice or not at all: either way, a proof found is a proof.
+    if (remaining_held(*cert, std::span(s.caps.data(), n), near_first ? cert->near_fraction : -1.0,
+                       s.best.data(), s.threshold.data())) {
       result.uncovered = false;
       result.certified = true;
       return result;

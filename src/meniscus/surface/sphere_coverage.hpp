@@ -49,8 +49,8 @@ struct RimArc {
 // Per-thread buffers, grown by reserve() before a parallel loop and never inside it.
 struct SphereCoverageScratch {
   std::vector<SphereCap> caps;
-  std::vector<SphereCap> near;  // the certificate's first try: the nearest neighbours' caps
-  std::vector<double> best;     // per certificate direction: its margin inside the best cap
+  std::vector<SphereCap> near;    // the certificate's first try: the nearest neighbours' caps
+  std::vector<double> best;       // per certificate direction: its margin inside the best cap
   std::vector<double> threshold;  // per cap: cos(a - delta), or 2 when it holds no sample
   std::vector<SphereCap> kept;
   std::vector<double> kx, ky, kz, kcos;  // the kept caps' axes and cos a, by component
