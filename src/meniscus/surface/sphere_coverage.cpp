@@ -59,7 +59,7 @@ double hold_threshold(const SphereCap& c, double cos_delta, double sin_delta, do
 // the samples, so that it vectorises.
 void hold_samples(const CoverageCertificate& cert, std::span<const SphereCap> caps,
                   double min_cos_a, double* best) {
-  const double cd = std::cos(cert.delta), sd = std::sin(cert.delta);
+  const double cd = cert.cos_delta, sd = cert.sin_delta;
   const std::size_t m = cert.x.size();
   const double* x = cert.x.data();
   const double* y = cert.y.data();
@@ -72,6 +72,14 @@ void hold_samples(const CoverageCertificate& cert, std::span<const SphereCap> ca
       best[k] = std::max(best[k], x[k] * ux + y[k] * uy + z[k] * uz - threshold);
     }
   }
+}
+
+// Covered, proved by the certificate: no direction, no rim, the exact test skipped.
+CoverageResult certified_result() {
+  CoverageResult r;
+  r.uncovered = false;
+  r.certified = true;
+  return r;
 }
 
 bool all_held(const double* best, std::size_t m) {
@@ -87,7 +95,7 @@ bool all_held(const double* best, std::size_t m) {
 // `threshold` is scratch for one value per cap.
 bool remaining_held(const CoverageCertificate& cert, std::span<const SphereCap> caps,
                     double min_cos_a, const double* best, double* threshold) {
-  const double cd = std::cos(cert.delta), sd = std::sin(cert.delta);
+  const double cd = cert.cos_delta, sd = cert.sin_delta;
   for (std::size_t k = 0; k < caps.size(); ++k)
     threshold[k] = hold_threshold(caps[k], cd, sd, min_cos_a);
   std::size_t last = 0;  // the cap that held the previous sample: neighbours share caps
@@ -149,6 +157,8 @@ CoverageCertificate CoverageCertificate::geodesic(int frequency) {
   // Every point of a spherical triangle lies within its circumradius of a vertex; the margin
   // absorbs the rounding of the grid and of the dot products.
   c.delta = largest + 1e-6;
+  c.cos_delta = std::cos(c.delta);
+  c.sin_delta = std::sin(c.delta);
   if (c.directions.size() > kMaxCertificateDirections) {
     throw std::invalid_argument("coverage certificate: frequency " + std::to_string(frequency) +
                                 " gives more directions than the scratch holds");
@@ -195,9 +205,7 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
     }
     hold_samples(*cert, std::span(s.near.data(), n), -1.0, s.best.data());
     if (all_held(s.best.data(), cert->x.size())) {
-      result.uncovered = false;
-      result.certified = true;
-      return result;
+      return certified_result();
     }
   }
   std::size_t n = 0;
@@ -211,9 +219,7 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
     // may be used twice or not at all: either way, a proof found is a proof.
     if (remaining_held(*cert, std::span(s.caps.data(), n), near_first ? cert->near_fraction : -1.0,
                        s.best.data(), s.threshold.data())) {
-      result.uncovered = false;
-      result.certified = true;
-      return result;
+      return certified_result();
     }
   }
 

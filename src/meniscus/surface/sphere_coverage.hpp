@@ -85,6 +85,7 @@ struct CoverageCertificate {
   std::vector<Vec<3>> directions;
   std::vector<double> x, y, z;  // the same by component, for the vectorised test
   double delta = 0.0;  // radians
+  double cos_delta = 1.0, sin_delta = 0.0;  // of delta, once rather than per particle
   double near_fraction = 0.6;  // 0: no first try
   // Geodesic grid of the icosahedron with each edge cut into `frequency` parts.
   static CoverageCertificate geodesic(int frequency);
