@@ -18,10 +18,12 @@ extern char** environ;
 
 namespace meniscus {
 
-pid_t spawn_self(const std::vector<std::string>& arguments, const std::filesystem::path& log) {
+pid_t spawn_self(const std::vector<std::string>& arguments, const std::filesystem::path& log,
+                 bool append_log) {
   // Opened here rather than by the child, so that a log that cannot be written is reported with
   // its path before anything starts. O_CLOEXEC keeps it out of the other children.
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int fd = ::open(log.c_str(),
+                        O_WRONLY | O_CREAT | (append_log ? O_APPEND : O_TRUNC) | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError(log, std::strerror(errno));
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -83,7 +85,7 @@ void run_children(std::size_t count, int jobs,
           if (ec) throw IoError(dir, ec.message(), "create");
         }
         const Clock::time_point start = Clock::now();
-        running[spawn_self(job.arguments, job.log)] = {next, start};
+        running[spawn_self(job.arguments, job.log, job.append_log)] = {next, start};
         if (on_start) on_start(next);
         ++next;
       }

@@ -11,9 +11,10 @@
 namespace meniscus {
 
 // Starts /proc/self/exe with `arguments` (argv[1..]), stdin from /dev/null, stdout and stderr
-// into `log` (created or truncated). Returns the child's pid; IoError when the log cannot be
-// opened or the program not started.
-pid_t spawn_self(const std::vector<std::string>& arguments, const std::filesystem::path& log);
+// into `log` (created, then truncated or appended to). Returns the child's pid; IoError when the
+// log cannot be opened or the program not started.
+pid_t spawn_self(const std::vector<std::string>& arguments, const std::filesystem::path& log,
+                 bool append_log = false);
 
 struct ChildExit {
   pid_t pid = -1;
@@ -27,6 +28,7 @@ ChildExit wait_for_child();
 struct ChildJob {
   std::vector<std::string> arguments;
   std::filesystem::path log;
+  bool append_log = false;  // add to an existing log rather than start it again
 };
 
 // Runs `count` children of this program, at most `jobs` at a time, started in the order

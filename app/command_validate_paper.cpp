@@ -3,7 +3,8 @@
 // Section 3 of the paper reproduced from the case files: plans the runs
 // (validation/paper_validation.hpp), prints the plan, runs each as a child `meniscus run` in
 // RUNS/NAME (its output in log.txt there), at most J at a time, longest first, reusing a folder
-// that already holds a complete run of the same resolved case; then collects every run and
+// that already holds a complete run of the same resolved case and continuing (run --resume) one
+// that holds an interrupted run of it with a checkpoint; then collects every run and
 // writes DIR/dynamics.md, DIR/dynamics.json and the figures under DIR/dynamics/. A failed run
 // is reported, never stops the others. Exit 1 when any run failed.
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "child_process.hpp"
@@ -69,6 +71,7 @@ std::string command_text(const Options& o, const Options& defaults) {
 struct Pending {
   std::size_t index;  // into the plan
   fs::path dir;
+  bool resume = false;  // continue the interrupted run in `dir` from its checkpoint
 };
 
 // Runs `pending` (longest first), `jobs` at a time; exit codes into `exit_codes`.
@@ -82,12 +85,22 @@ void run_all(const std::vector<PaperRunSpec>& plan, std::vector<Pending> pending
       [&](std::size_t i) {
         const Pending& p = pending[i];
         const PaperRunSpec& s = plan[p.index];
-        std::vector<std::string> args = {"run", s.case_file.string()};
-        for (const auto& o : s.overrides) args.insert(args.end(), {"--set", o});
-        args.insert(args.end(), {"--out", p.dir.string(), "--threads", "1", "--quiet"});
-        return ChildJob{std::move(args), p.dir / "log.txt"};
+        std::vector<std::string> args;
+        if (p.resume) {
+          args = {"run", "--resume", p.dir.string()};
+        } else {
+          args = {"run", s.case_file.string()};
+          for (const auto& o : s.overrides) args.insert(args.end(), {"--set", o});
+          args.insert(args.end(), {"--out", p.dir.string()});
+        }
+        args.insert(args.end(), {"--threads", "1", "--quiet"});
+        // A resumed run's log goes on after the interrupted part's.
+        return ChildJob{std::move(args), p.dir / "log.txt", p.resume};
       },
-      [&](std::size_t i) { say(fmt::format("started {}\n", plan[pending[i].index].name)); },
+      [&](std::size_t i) {
+        say(fmt::format("{} {}\n", pending[i].resume ? "resumed" : "started",
+                        plan[pending[i].index].name));
+      },
       [&](std::size_t i, int exit_code, double seconds, std::size_t done) {
         const Pending& p = pending[i];
         exit_codes[p.index] = exit_code;
@@ -121,12 +134,14 @@ void register_validate_paper(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember(paper_validation_groups()));
   sub->add_option("--keep-runs", o->runs,
                   "Folder of the run folders; a complete run of the same resolved case there is "
-                  "reused")
+                  "reused, an interrupted one resumed from its newest checkpoint")
       ->capture_default_str();
   sub->add_option("--cases", o->cases,
                   "Folder of the case files (relative to the working directory)")
       ->capture_default_str();
-  sub->add_flag("--rerun", o->rerun, "Run every case even when a matching complete run exists");
+  sub->add_flag("--rerun", o->rerun,
+                "Run every case from the start even when a matching complete or interrupted run "
+                "exists");
   sub->add_flag("--dry-run", o->dry_run,
                 "Print the plan (runs, estimated cost, which would be reused) and stop");
   commands.entries.emplace_back(sub, [o]() {
@@ -160,7 +175,13 @@ void register_validate_paper(CLI::App& app, Commands& commands) {
         if (reused[i]) plan[i] = std::move(full);
       }
       if (!reused[i]) {
-        pending.push_back({i, dir});
+        std::optional<fs::path> checkpoint;
+        if (!o->rerun) checkpoint = resumable_run(plan[i], dir);
+        if (checkpoint) {
+          say(fmt::format("interrupted {}: to resume from {}\n", dir.string(),
+                          checkpoint->string()));
+        }
+        pending.push_back({i, dir, checkpoint.has_value()});
       }
     }
     // The plan: what is to run (the reused ones cost nothing).

@@ -1,7 +1,8 @@
 // `meniscus validate-paper` as a user runs it, on a temporary cases folder holding a tiny copy
 // of the oscillating drop (spacing 1 mm, about 50 particles): six runs in a few seconds, the
-// report and its JSON listing them, reuse on the second call, a failed run reported without
-// stopping the others, and bad input refused before anything runs.
+// report and its JSON listing them, reuse on the second call, an interrupted run resumed, a
+// failed run reported without stopping the others, and bad input refused before anything runs.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "../app/exit_codes.hpp"
 #include "cli_test_support.hpp"
 #include "io_test_support.hpp"
+#include "meniscus/io/checkpoint_series.hpp"
 
 namespace meniscus {
 namespace {
@@ -56,9 +58,9 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 struct Folders {
   TempDir dir;
   fs::path cases = dir / "cases", out = dir / "report", runs = dir / "runs";
-  Folders() {
+  explicit Folders(const std::string& drop = kTinyDrop) {
     fs::create_directories(cases);
-    std::ofstream(cases / "oscillating_drop_2d.toml") << kTinyDrop;
+    std::ofstream(cases / "oscillating_drop_2d.toml") << drop;
   }
   std::string arguments() const {
     return "validate-paper --only frequency_2d_798 --quick --jobs 2 --cases " +
@@ -129,6 +131,63 @@ TEST(CliValidatePaper, AFailedRunIsReportedAndTheOthersFinish) {
   EXPECT_EQ(j["frequency"][0]["status"], "NOT MET");
   const std::string md = read_all(f.out / "dynamics.md");
   EXPECT_NE(md.find("failed (exit 4)"), std::string::npos) << md;
+}
+
+TEST(CliValidatePaper, AnInterruptedRunIsResumedBitwiseAndAFailedOneRunAgain) {
+  // Checkpoints every 2 ms of the tiny drop's 20-64 ms; each run also writes one at its end.
+  const Folders f(std::string(kTinyDrop) + "checkpoint_every = 2.0e-3\n");
+  Outcome o = run_meniscus(f.arguments());
+  ASSERT_EQ(o.exit_code, kExitOk) << o.output;
+  const fs::path killed = f.runs / "frequency_2d_798" / "sigma_2";
+  const fs::path failed = f.runs / "frequency_2d_798" / "sigma_3";
+  const std::string whole = read_all(killed / "diagnostics.csv");
+  // As if killed after its last diagnostics row but before its final checkpoint and summary.
+  std::vector<fs::path> checkpoints = checkpoint_files(killed / "checkpoints");
+  ASSERT_GE(checkpoints.size(), 2u);
+  fs::remove(checkpoints.front());
+  fs::remove(killed / "summary.json");
+  const std::string stem = checkpoints[1].stem().string();  // step_NNNNNNNNNNNN
+  const long resume_step = std::stol(stem.substr(stem.find('_') + 1));
+  // A run that failed is started again, not resumed: its checkpoint would fail the same way.
+  auto summary = nlohmann::json::parse(read_all(failed / "summary.json"));
+  summary["status"] = "failed";
+  std::ofstream(failed / "summary.json") << summary.dump();
+
+  o = run_meniscus(f.arguments());
+  ASSERT_EQ(o.exit_code, kExitOk) << o.output;
+  EXPECT_NE(o.output.find("interrupted " + killed.string() + ": to resume from " +
+                          checkpoints[1].string()),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("resumed frequency_2d_798/sigma_2\n"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("started frequency_2d_798/sigma_3\n"), std::string::npos) << o.output;
+  EXPECT_EQ(count_of(o.output, "started "), 1u) << o.output;
+  EXPECT_NE(o.output.find("6 runs (4 reused, 0 failed)"), std::string::npos) << o.output;
+  // Resumed bitwise: the rows after the checkpoint written again, the same.
+  EXPECT_EQ(read_all(killed / "diagnostics.csv"), whole);
+  EXPECT_NE(read_all(killed / "log.txt").find("resuming from"), std::string::npos);
+  const auto j = nlohmann::json::parse(read_all(f.out / "dynamics.json"));
+  int resumed = 0;
+  for (const auto& run : j["runs"]) {
+    EXPECT_EQ(run["status"], "complete") << run.dump(1);
+    if (run.contains("resumed_from_step")) {
+      ++resumed;
+      EXPECT_EQ(run["name"], "frequency_2d_798/sigma_2");
+      EXPECT_EQ(run["resumed_from_step"], resume_step);
+    }
+  }
+  EXPECT_EQ(resumed, 1);
+  EXPECT_NE(read_all(f.out / "dynamics.md")
+                .find(fmt::format("resumed at step {} (wall time from there)", resume_step)),
+            std::string::npos);
+
+  // --rerun starts even an interrupted run again.
+  fs::remove(killed / "summary.json");
+  o = run_meniscus(f.arguments() + " --rerun");
+  ASSERT_EQ(o.exit_code, kExitOk) << o.output;
+  EXPECT_EQ(o.output.find("resumed "), std::string::npos) << o.output;
+  EXPECT_EQ(count_of(o.output, "started "), 6u) << o.output;
+  EXPECT_EQ(read_all(killed / "diagnostics.csv"), whole);
 }
 
 TEST(CliValidatePaper, BadInputIsRefusedBeforeAnythingRuns) {

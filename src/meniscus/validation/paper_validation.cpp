@@ -18,6 +18,7 @@
 #include "meniscus/core/version.hpp"
 #include "meniscus/integration/time_step.hpp"
 #include "meniscus/io/atomic_file.hpp"
+#include "meniscus/io/checkpoint_series.hpp"
 #include "meniscus/io/plot.hpp"
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/validation/snapshot_strip.hpp"
@@ -326,6 +327,8 @@ void read_summary(PaperRunResult& r) {
   if (s.contains("particles") && s["particles"].is_number_unsigned())
     r.particles = s["particles"].get<std::size_t>();
   if (s.contains("steps") && s["steps"].is_number_integer()) r.steps = s["steps"].get<long>();
+  if (s.contains("resumed_from_step") && s["resumed_from_step"].is_number_integer())
+    r.resumed_from_step = s["resumed_from_step"].get<long>();
   if (s.contains("git_revision") && s["git_revision"].is_string())
     r.git_revision = s["git_revision"].get<std::string>();
   const bool complete = s.contains("status") && s["status"] == "complete";
@@ -460,7 +463,13 @@ struct TargetRow {
 std::string status_word(bool met) { return met ? "PASS" : "NOT MET"; }
 
 std::string run_status(const PaperRunResult& r) {
-  if (r.completed) return r.reused ? "complete (reused)" : "complete";
+  if (r.completed) {
+    std::string s = r.reused ? "complete (reused)" : "complete";
+    // Its summary's wall time is of the last part only.
+    if (r.resumed_from_step >= 0)
+      s += fmt::format(", resumed at step {} (wall time from there)", r.resumed_from_step);
+    return s;
+  }
   std::string s = fmt::format("failed (exit {})", r.exit_code);
   if (!r.error.empty()) s += ": " + shorten(r.error);
   return s;
@@ -1101,6 +1110,7 @@ J run_json(const PaperRunResult& r) {
   j["dir"] = r.dir.generic_string();
   j["status"] = r.completed ? "complete" : "failed";
   j["reused"] = r.reused;
+  if (r.resumed_from_step >= 0) j["resumed_from_step"] = r.resumed_from_step;
   j["exit_code"] = r.exit_code;
   j["error"] = r.error.empty() ? J() : J(r.error);
   j["wall_seconds"] = jnum(r.wall_seconds);
@@ -1300,19 +1310,16 @@ PaperRunSpec full_length(PaperRunSpec spec) {
   return spec;
 }
 
-bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string* why) {
+namespace {
+
+// Whether `run_dir`'s case.toml reads back to the spec's resolved case; `why` says what did not.
+bool same_resolved_case(const PaperRunSpec& spec, const fs::path& run_dir, std::string* why) {
   const auto no = [&](std::string reason) {
     if (why != nullptr) *why = std::move(reason);
     return false;
   };
-  std::ifstream in(run_dir / "summary.json");
-  if (!in) return no("no summary.json");
-  const auto summary = nlohmann::json::parse(in, nullptr, false);
-  if (!summary.is_object() || !summary.contains("status") || summary["status"] != "complete")
-    return no("summary.json does not say \"status\": \"complete\"");
   std::error_code ec;
   if (!fs::is_regular_file(run_dir / "case.toml", ec)) return no("no case.toml");
-  if (!fs::is_regular_file(run_dir / "diagnostics.csv", ec)) return no("no diagnostics.csv");
   try {
     const Case previous = read_case_file(run_dir / "case.toml");
     const Case wanted = read_case_file(spec.case_file, spec.overrides);
@@ -1322,6 +1329,54 @@ bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string
   }
   if (why != nullptr) why->clear();
   return true;
+}
+
+// summary.json's "status", or "" when there is no readable summary.json.
+std::string summary_status(const fs::path& run_dir) {
+  std::ifstream in(run_dir / "summary.json");
+  if (!in) return "";
+  const auto summary = nlohmann::json::parse(in, nullptr, false);
+  if (!summary.is_object() || !summary.contains("status") || !summary["status"].is_string())
+    return "";
+  return summary["status"].get<std::string>();
+}
+
+}  // namespace
+
+bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string* why) {
+  const auto no = [&](std::string reason) {
+    if (why != nullptr) *why = std::move(reason);
+    return false;
+  };
+  std::error_code ec;
+  if (!fs::is_regular_file(run_dir / "summary.json", ec)) return no("no summary.json");
+  if (summary_status(run_dir) != "complete")
+    return no("summary.json does not say \"status\": \"complete\"");
+  if (!fs::is_regular_file(run_dir / "diagnostics.csv", ec)) return no("no diagnostics.csv");
+  return same_resolved_case(spec, run_dir, why);
+}
+
+std::optional<fs::path> resumable_run(const PaperRunSpec& spec, const fs::path& run_dir,
+                                      std::string* why) {
+  const auto no = [&](std::string reason) -> std::optional<fs::path> {
+    if (why != nullptr) *why = std::move(reason);
+    return std::nullopt;
+  };
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec)) return no("no run folder");
+  const std::string status = summary_status(run_dir);
+  // A killed run leaves no summary.json; a signalled one says "interrupted". A "failed" one
+  // (a blow-up, a particle out of the box) would only fail again from its checkpoint.
+  if (fs::exists(run_dir / "summary.json", ec) && status != "interrupted")
+    return no(fmt::format("summary.json says \"status\": \"{}\"", status));
+  if (!same_resolved_case(spec, run_dir, why)) return std::nullopt;
+  try {
+    fs::path found = newest_valid_checkpoint(run_dir / "checkpoints").path;
+    if (why != nullptr) why->clear();
+    return found;
+  } catch (const std::exception& e) {
+    return no(std::string("no checkpoint to resume from: ") + e.what());
+  }
 }
 
 namespace {

@@ -7,6 +7,8 @@
 //   reusable_run           whether a run folder already holds a complete run of exactly that
 //                          case (then it is not run again; in quick mode a complete run of a
 //                          shortened case to its full end time is taken instead, full_length);
+//   resumable_run          whether it holds an interrupted run of that case with a checkpoint
+//                          (then it is continued from there, not started again);
 //   collect_paper_run      the numbers of one finished (or failed) run folder: the frequency fit
 //                          and theory (analysis/run_analysis.hpp), shape, energy and speeds from
 //                          diagnostics.csv, particles flying off from the last frames/*.csv,
@@ -98,6 +100,14 @@ std::filesystem::path paper_run_dir(const std::filesystem::path& runs_dir,
 bool reusable_run(const PaperRunSpec& spec, const std::filesystem::path& run_dir,
                   std::string* why = nullptr);
 
+// The checkpoint to continue `run_dir` from when it holds an interrupted run of the spec's case:
+// no summary.json (the run was killed) or one saying "status": "interrupted", a case.toml of
+// the same resolved case, and a checkpoint that verifies. `meniscus run --resume` continues it
+// bitwise as if it had never stopped. Otherwise nothing, and `why` (when given) says why not.
+std::optional<std::filesystem::path> resumable_run(const PaperRunSpec& spec,
+                                                   const std::filesystem::path& run_dir,
+                                                   std::string* why = nullptr);
+
 // A run quick mode shortened, to its case file's own end time again (the time.end override
 // dropped): a complete run of that is reused in its place rather than cut short and redone.
 PaperRunSpec full_length(PaperRunSpec spec);
@@ -136,6 +146,7 @@ struct PaperRunResult {
   // What happened.
   bool completed = false;  // exit code 0 and summary.json "status": "complete"
   bool reused = false;
+  long resumed_from_step = -1;  // summary.json's, when its last part was resumed
   int exit_code = 0;
   std::string error;  // a failed run's: summary.json "error", else the last line of log.txt
   double wall_seconds = std::numeric_limits<double>::quiet_NaN();  // summary.json
