@@ -360,7 +360,8 @@ TEST(IoFault, ReadOnlyFolder) {
   }
   const ChildResult r = run_child(run_args(write_case(dir), out));
   if (!disk.mounted()) fs::permissions(out, fs::perms::owner_all);  // so TempDir can remove it
-  expect_io_failure(r, out / "case.toml", reason);
+  // The first file the run makes there: the folder lock (run_folder_lock.hpp).
+  expect_io_failure(r, out, reason);
   EXPECT_TRUE(fs::is_empty(out / "frames"));
   expect_complete_outputs(out, true);
 }

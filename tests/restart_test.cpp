@@ -207,6 +207,37 @@ TEST_F(Restart, SignalStopsAfterTheStepWithACheckpointAndResumeFinishesBitwise) 
   }
 }
 
+TEST_F(Restart, ASecondRunIntoTheSameFolderIsRefusedWhileTheFirstWritesAndAllowedAfterAKill) {
+  const fs::path run = dir_ / "run";
+  // Long enough to be still running through the refusals below.
+  Child first("run " + k2d + " --set time.end=1 --set output.checkpoint_every=1e-5 --out " +
+                  shell_quote(run.string()),
+              dir_ / "first.txt");
+  ASSERT_TRUE(wait_for_lines(run / "diagnostics.csv", 20)) << read_file(dir_ / "first.txt");
+  const std::string held = "another meniscus run is writing into this folder (process " +
+                           std::to_string(first.pid()) + ")";
+  for (const std::string& second :
+       {"run " + k2d + " --out " + out("run"), "run --resume " + out("run") + " -q",
+        "run --branch " + out("run") + " --out " + out("run") + " -q"}) {
+    const auto o = run_meniscus(second);
+    EXPECT_NE(o.exit_code, kExitOk) << second;
+    if (second.starts_with("run --branch")) continue;  // refused sooner: its own folder
+    EXPECT_EQ(o.exit_code, kExitIo) << o.output;
+    EXPECT_NE(o.output.find(held), std::string::npos) << o.output;
+  }
+  ASSERT_FALSE(first.exited()) << read_file(dir_ / "first.txt");
+  // A branch of the running run into a folder of its own is fine.
+  const auto branch = run_meniscus("run --branch " + out("run") + " --out " + out("branch") +
+                                   " --set time.end=1e-4 -q --threads 1");
+  EXPECT_EQ(branch.exit_code, kExitOk) << branch.output;
+  // The kernel drops the lock of a killed run: the folder can be resumed at once.
+  first.signal(SIGKILL);
+  EXPECT_EQ(first.wait(), 128 + SIGKILL);
+  const auto resumed =
+      run_meniscus("run --resume " + out("run") + " --set time.end=1e-4 -q --threads 1");
+  EXPECT_EQ(resumed.exit_code, kExitOk) << resumed.output;
+}
+
 TEST_F(Restart, SecondSignalExitsAtOnceLeavingOnlyWholeFiles) {
   // Full-size 3D drop: a step takes long enough for the second signal to land inside it.
   const std::string c3 = shell_quote(std::string(MENISCUS_SOURCE_DIR) + "/cases/oscillating_drop_3d.toml") +

@@ -24,6 +24,7 @@
 #include "meniscus/io/png_writer.hpp"
 #include "meniscus/io/process_stats.hpp"
 #include "meniscus/io/pvd_writer.hpp"
+#include "meniscus/io/run_folder_lock.hpp"
 #include "meniscus/io/store_checkpoint.hpp"
 #include "meniscus/io/summary_json.hpp"
 #include "meniscus/io/vtu_writer.hpp"
@@ -511,6 +512,7 @@ RunResult run(const Case& c, const RunOptions& options) {
   if (options.progress != ProgressMode::kQuiet) log_fill(c, fill, relax);
   const fs::path& dir = options.out_dir;
   make_directory(dir);
+  const RunFolderLock lock(dir);
   clear_previous_outputs(dir, c.name);
   write_file_atomically(dir / "case.toml", resolved_case_toml(c));
 
@@ -626,6 +628,11 @@ void copy_folder_files(const fs::path& from, const fs::path& to) {
 
 RunResult resume_run(const std::vector<std::string>& overrides, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
+  // Before the checkpoint is chosen: the run still writing here would write newer ones. No folder
+  // is no checkpoint, which newest_valid_checkpoint reports.
+  std::optional<RunFolderLock> lock;
+  std::error_code ec;
+  if (fs::is_directory(options.out_dir, ec)) lock.emplace(options.out_dir);
   const FoundCheckpoint found = newest_valid_checkpoint_reported(options.out_dir / "checkpoints");
   const std::string source = found.path.string();
   for (const std::string& o : overrides) {
@@ -670,6 +677,7 @@ RunResult branch_run(const fs::path& source, const std::vector<std::string>& ove
   }
   const Case c = case_of_checkpoint(found, overrides);
   make_directory(options.out_dir);
+  const RunFolderLock lock(options.out_dir);
   clear_previous_outputs(options.out_dir, c.name);
   // The source's history up to the checkpoint; the resume drops what lies beyond it.
   for (const char* sub : {"frames", "snapshots"}) copy_folder_files(source_dir / sub, options.out_dir / sub);
