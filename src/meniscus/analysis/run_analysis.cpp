@@ -240,7 +240,12 @@ RunAnalysis analyze_diagnostics(const DiagnosticsTable& t, const Case& c,
   a.max_aspect_ratio = kNaN;
   for (std::size_t r = 0; r < rows; ++r) {
     const Eigen::Vector3d e = row_vector(extent, r);
-    const double lo = e.head(dim).minCoeff(), hi = e.head(dim).maxCoeff();
+    // A plain loop: Eigen's head(dim) of a Vector3d draws a false -Warray-bounds from GCC 12.
+    double lo = e[0], hi = e[0];
+    for (int k = 1; k < dim; ++k) {
+      lo = std::min(lo, e[k]);
+      hi = std::max(hi, e[k]);
+    }
     if (!(lo > 0.0)) continue;
     if (!(hi / lo <= a.max_aspect_ratio)) {  // also takes the first drawable row (NaN so far)
       a.max_aspect_ratio = hi / lo;
