@@ -357,8 +357,9 @@ TEST(Surface3DCoverage, JitteredBlockMisclassification) {
   }
 }
 
-// The certificate pre-filter only ever skips the exact test where it would say "covered":
-// flags and directions are identical with and without it.
+// The certificate pre-filter only ever skips the exact test where it would say "covered", and
+// within the exact test only the rims it would find covered: flags, directions and rim lengths
+// are identical with and without it.
 TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
   struct Layout3 {
     ParticleStore<3> s;
@@ -378,7 +379,7 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
   const CoverageCertificate cert = CoverageCertificate::geodesic(4);
   CoverageCertificate all_caps = cert;
   all_caps.near_fraction = 0.0;
-  std::size_t certified = 0, interior = 0, total = 0;
+  std::size_t certified = 0, interior = 0, total = 0, surface_rims = 0, rims_held = 0;
   for (double r : {0.87, kRadius, 1.4, 2.0}) {
     for (const Layout3& l : layouts) {
       CellList<3> cells;
@@ -400,9 +401,14 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
         ASSERT_EQ(a.rim_length, b.rim_length);
         ASSERT_EQ(a.uncovered, c.uncovered) << "r " << r << " particle " << i;
         ASSERT_EQ(a.outward, c.outward);
+        ASSERT_EQ(a.rim_length, c.rim_length);
         certified += b.certified;
         interior += !a.uncovered;
         ++total;
+        if (a.uncovered) {
+          surface_rims += b.caps;
+          rims_held += b.rims_held;
+        }
       }
     }
   }
@@ -410,7 +416,10 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
       "certificate (162 directions, delta %.2f deg): %zu of %zu interior particles proved "
       "covered without the exact test (%zu tested)\n",
       degrees(cert.delta), certified, interior, total);
+  std::printf("rim certificate: %zu of the surface particles' %zu rims proved covered\n", rims_held,
+              surface_rims);
   EXPECT_GT(certified, interior / 2);
+  EXPECT_GT(rims_held, surface_rims / 3);
   // The scratch holds the directions of frequency 6 at most.
   EXPECT_EQ(CoverageCertificate::geodesic(6).directions.size(), kMaxCertificateDirections);
   EXPECT_THROW(CoverageCertificate::geodesic(7), std::invalid_argument);

@@ -115,6 +115,29 @@ bool remaining_held(const CoverageCertificate& cert, std::span<const SphereCap> 
   return true;
 }
 
+// Whether rim j (with s.bc, s.bs, s.rhs of it against the m kept caps) lies inside the other
+// caps with margin. Sample q stands for the rim's arc |phi - phi_q| <= pi / S, whose points lie
+// within dlt = sin a_j pi / S of v(phi_q) on the sphere. That ball is inside cap k when
+// v(phi_q) . u_k > cos(a_k - dlt); the threshold used, cos a_k + sin a_k dlt (plus a slack for
+// rounding), is no smaller (cos a_k >= 0), and is at least 1, so never met, for a cap no wider
+// than dlt (cos a + a sin a >= 1 on [0, pi / 2]). A rim so held has no gap wider than the
+// rounding of the exact sweep, far below kCoverageGapTolerance: the sweep would add nothing.
+bool rim_held(const CoverageCertificate& cert, SphereCoverageScratch& s, std::size_t j,
+              std::size_t m) {
+  const double dlt = s.kept[j].sin_a * (std::numbers::pi / CoverageCertificate::kRimSamples);
+  // v(phi) . u_k = A_k + bc_k cos phi + bs_k sin phi, and rhs_k = cos a_k - A_k.
+  for (std::size_t k = 0; k < m; ++k) s.rim_hold[k] = s.rhs[k] + s.ksin[k] * dlt + 1e-12;
+  s.rim_hold[j] = kHuge;  // its own rim
+  for (int q = 0; q < CoverageCertificate::kRimSamples; ++q) {
+    const double c = cert.rim_cos[q], sn = cert.rim_sin[q];
+    double best = -kHuge;
+    for (std::size_t k = 0; k < m; ++k)
+      best = std::max(best, s.bc[k] * c + s.bs[k] * sn - s.rim_hold[k]);
+    if (!(best > 0.0)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 CoverageCertificate CoverageCertificate::geodesic(int frequency) {
@@ -163,6 +186,10 @@ CoverageCertificate CoverageCertificate::geodesic(int frequency) {
     throw std::invalid_argument("coverage certificate: frequency " + std::to_string(frequency) +
                                 " gives more directions than the scratch holds");
   }
+  for (int q = 0; q < kRimSamples; ++q) {
+    c.rim_cos[q] = std::cos(kTwoPi * q / kRimSamples);
+    c.rim_sin[q] = std::sin(kTwoPi * q / kRimSamples);
+  }
   for (const Vec<3>& v : c.directions) {
     c.x.push_back(v.x());
     c.y.push_back(v.y());
@@ -180,7 +207,7 @@ void SphereCoverageScratch::reserve(std::size_t neighbours) {
     near.resize(n);
     threshold.resize(n);
     kept.resize(n);
-    for (auto* v : {&kx, &ky, &kz, &kcos, &bc, &bs, &rhs}) v->resize(n);
+    for (auto* v : {&kx, &ky, &kz, &kcos, &ksin, &bc, &bs, &rhs, &rim_hold}) v->resize(n);
     order.resize(n);
     arcs.resize(2 * n);
   }
@@ -254,6 +281,7 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
     s.ky[k] = s.kept[k].axis.y();
     s.kz[k] = s.kept[k].axis.z();
     s.kcos[k] = s.kept[k].cos_a;
+    s.ksin[k] = s.kept[k].sin_a;
   }
   for (std::size_t j = 0; j < m; ++j) {
     const SphereCap& cj = s.kept[j];
@@ -268,6 +296,10 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
         s.bs[k] = cj.sin_a * (e2x * s.kx[k] + e2y * s.ky[k] + e2z * s.kz[k]);
         s.rhs[k] = s.kcos[k] - a;  // need rho cos(phi - psi) > rhs
       }
+    }
+    if (cert != nullptr && rim_held(*cert, s, j, m)) {
+      ++result.rims_held;  // it adds nothing
+      continue;
     }
     std::size_t na = 0;
     bool full = false;

@@ -28,6 +28,7 @@
 //   - a gap counts when its arc length on the unit sphere, sin a_j * dphi, exceeds
 //     kGapTolerance = 1e-6 rad: lattices put several rims through one point, and these
 //     zero-width gaps (and acos's sqrt(eps) error at tangency) must not flag interior particles.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -53,8 +54,9 @@ struct SphereCoverageScratch {
   std::vector<double> best;       // per certificate direction: its margin inside the best cap
   std::vector<double> threshold;  // per cap: cos(a - delta), or 2 when it holds no sample
   std::vector<SphereCap> kept;
-  std::vector<double> kx, ky, kz, kcos;  // the kept caps' axes and cos a, by component
-  std::vector<double> bc, bs, rhs;       // one rim against every kept cap
+  std::vector<double> kx, ky, kz, kcos, ksin;  // the kept caps' axes, cos a and sin a
+  std::vector<double> bc, bs, rhs;             // one rim against every kept cap
+  std::vector<double> rim_hold;                // its threshold per cap for the rim samples
   std::vector<std::uint32_t> order;
   std::vector<RimArc> arcs;
 
@@ -66,6 +68,7 @@ struct CoverageResult {
   Vec<3> outward = Vec<3>::Zero();  // unit mean direction of the uncovered set, or zero
   std::uint32_t caps = 0;           // caps left after dropping contained ones (diagnostics)
   bool certified = false;           // proved covered by the certificate, exact test skipped
+  std::uint32_t rims_held = 0;      // of the `caps` rims, those the certificate proved covered
   // Length of the uncovered set's boundary on the unit sphere: how exposed the particle is. It
   // grows from 0 as a gap opens, so it measures a particle that has only just become uncovered.
   // 0 also when no neighbour is within 2 r (no boundary at all).
@@ -82,11 +85,16 @@ struct CoverageResult {
 // are the widest and usually cover the sphere by themselves, and a proof from some of the caps
 // is a proof for all of them. Only when that fails are all the caps built and tried.
 struct CoverageCertificate {
+  // The exact test of a surface particle goes rim by rim. A rim is proved covered (it bounds no
+  // uncovered point, so it adds nothing) when each of kRimSamples equal arcs of it lies inside one
+  // other cap; its arcs, an acos and an atan2 per cutting cap and a sort, are then skipped.
+  static constexpr int kRimSamples = 32;
+  std::array<double, kRimSamples> rim_cos{}, rim_sin{};  // of the samples' angles 2 pi q / S
   std::vector<Vec<3>> directions;
-  std::vector<double> x, y, z;  // the same by component, for the vectorised test
-  double delta = 0.0;  // radians
+  std::vector<double> x, y, z;              // the same by component, for the vectorised test
+  double delta = 0.0;                       // radians
   double cos_delta = 1.0, sin_delta = 0.0;  // of delta, once rather than per particle
-  double near_fraction = 0.6;  // 0: no first try
+  double near_fraction = 0.6;               // 0: no first try
   // Geodesic grid of the icosahedron with each edge cut into `frequency` parts.
   static CoverageCertificate geodesic(int frequency);
 };
