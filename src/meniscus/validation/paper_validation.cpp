@@ -1312,12 +1312,15 @@ PaperRunSpec full_length(PaperRunSpec spec) {
 
 namespace {
 
+// Says why not in `why` (when given), and answers no.
+bool refuse(std::string* why, std::string reason) {
+  if (why != nullptr) *why = std::move(reason);
+  return false;
+}
+
 // Whether `run_dir`'s case.toml reads back to the spec's resolved case; `why` says what did not.
 bool same_resolved_case(const PaperRunSpec& spec, const fs::path& run_dir, std::string* why) {
-  const auto no = [&](std::string reason) {
-    if (why != nullptr) *why = std::move(reason);
-    return false;
-  };
+  const auto no = [&](std::string reason) { return refuse(why, std::move(reason)); };
   std::error_code ec;
   if (!fs::is_regular_file(run_dir / "case.toml", ec)) return no("no case.toml");
   try {
@@ -1344,10 +1347,7 @@ std::string summary_status(const fs::path& run_dir) {
 }  // namespace
 
 bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string* why) {
-  const auto no = [&](std::string reason) {
-    if (why != nullptr) *why = std::move(reason);
-    return false;
-  };
+  const auto no = [&](std::string reason) { return refuse(why, std::move(reason)); };
   std::error_code ec;
   if (!fs::is_regular_file(run_dir / "summary.json", ec)) return no("no summary.json");
   if (summary_status(run_dir) != "complete")
@@ -1359,7 +1359,7 @@ bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string
 std::optional<fs::path> resumable_run(const PaperRunSpec& spec, const fs::path& run_dir,
                                       std::string* why) {
   const auto no = [&](std::string reason) -> std::optional<fs::path> {
-    if (why != nullptr) *why = std::move(reason);
+    refuse(why, std::move(reason));
     return std::nullopt;
   };
   std::error_code ec;
