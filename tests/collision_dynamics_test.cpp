@@ -69,12 +69,14 @@ TEST_P(Collision2d, CaseFileAtCoarserSpacingStaysOneBodyToItsEnd) {
     for (int k = 0; k < 2; ++k) frame.coordinates.push_back(p.position[i][k]);
   const FlyingParticles off = count_flying_particles(frame, dx);
   const double energy_end = (d.kinetic_energy + d.surface_energy) / energy0;
+  // Head-on, L0 is round-off and the ratio means nothing.
+  const std::string angular =
+      cc.offset_x > 0.0 ? fmt::format("; angular momentum drift {:.3g} of L0", angular_drift) : "";
   std::printf(
       "%s, %zu particles, to %.0f ms: %zu particles off; kinetic + surface energy at most "
-      "%.3f of its start, %.3f at the end; volume drift %.3g; momentum drift %.2g of "
-      "M0 v; angular momentum drift %.3g of L0\n",
+      "%.3f of its start, %.3f at the end; volume drift %.3g; momentum drift %.2g of M0 v%s\n",
       cc.file, p.owned, 1e3 * d.time, off.flying, max_energy, energy_end, volume_drift,
-      momentum_drift, angular_drift);
+      momentum_drift, angular.c_str());
   EXPECT_EQ(off.flying, 0u);
   EXPECT_LT(max_energy, 1.05);  // the measured area carries a noise of about 1 %
   EXPECT_LT(energy_end, 0.8);
