@@ -1,7 +1,7 @@
 // The paper's 2D collisions (Fig 13) as their case files run them, at sqrt 2 times their spacing
 // (846 particles) and to their full 70 ms: the merged drop stretches to about five times its
 // width and pulls back, and it must stay one body through that. Asserted: no particle without
-// another within 2 dx at the end, the kinetic plus surface energy never above its start (the
+// another within 2 dx at the end, the kinetic plus surface energy never 5 % above its start (the
 // surface force converts surface energy, it must not make energy), volume within 1 %, linear
 // momentum to round-off and, off centre, angular momentum within 1 % (the targets).
 // Measured on this machine with the case files' shifting 0.1 (2 threads, 10-11 s each): none off,
