@@ -16,6 +16,7 @@
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/simulation.hpp"
+#include "meniscus/validation/flying_particles.hpp"
 #include "test_support.hpp"
 
 namespace meniscus::testing {
@@ -74,10 +75,11 @@ ModeTwo measure_mode_two(const Case& c, double end) {
   m.omega_theory = rayleigh_frequency(Dim, 2, c.fluid.surface_tension, c.fluid.density,
                                       equivalent_radius(Dim, volume0));
   m.rel_error = m.fit.omega / m.omega_theory - 1.0;
-  std::printf("%dD mode 2, %zu particles: omega %.2f +- %.2f rad/s, Rayleigh %.2f, error %+.4f, "
-              "damping %.2f 1/s, fit rms %.3f\n",
-              Dim, sim.particles().owned, m.fit.omega, m.fit.omega_sigma, m.omega_theory,
-              m.rel_error, m.fit.gamma, m.fit.rms_relative);
+  std::printf(
+      "%dD mode 2, %zu particles: omega %.2f +- %.2f rad/s, Rayleigh %.2f, error %+.4f, "
+      "damping %.2f 1/s, fit rms %.3f\n",
+      Dim, sim.particles().owned, m.fit.omega, m.fit.omega_sigma, m.omega_theory, m.rel_error,
+      m.fit.gamma, m.fit.rms_relative);
   return m;
 }
 
@@ -116,11 +118,24 @@ inline void expect_laplace_pressure(double radius, double dx, double end) {
   const double pressure = sum / static_cast<double>(samples);
   // Spurious speed against the capillary speed sqrt(sigma / (rho R)).
   const double capillary = std::sqrt(c.fluid.surface_tension / (c.fluid.density * radius));
-  std::printf("%dD static drop R = %.0f dx: interior pressure %.1f Pa, Laplace %.1f Pa (%+.2f %%); "
-              "largest speed %.3g m/s = %.3f of the capillary speed\n",
-              Dim, radius / dx, pressure, laplace, 100.0 * (pressure / laplace - 1.0), max_speed,
-              max_speed / capillary);
+  std::printf(
+      "%dD static drop R = %.0f dx: interior pressure %.1f Pa, Laplace %.1f Pa (%+.2f %%); "
+      "largest speed %.3g m/s = %.3f of the capillary speed\n",
+      Dim, radius / dx, pressure, laplace, 100.0 * (pressure / laplace - 1.0), max_speed,
+      max_speed / capillary);
   EXPECT_NEAR(pressure / laplace, 1.0, 0.05);
+}
+
+// Particles flying off the simulation's current state: no other particle within 2 dx, as
+// validate-paper counts them in a run's last frame.
+template <int Dim>
+FlyingParticles flying_particles(const Simulation<Dim>& sim, double dx) {
+  FramePositions frame;
+  frame.dimension = Dim;
+  const auto& p = sim.particles();
+  for (std::size_t i = 0; i < p.owned; ++i)
+    for (int k = 0; k < Dim; ++k) frame.coordinates.push_back(p.position[i][k]);
+  return count_flying_particles(frame, dx);
 }
 
 }  // namespace meniscus::testing

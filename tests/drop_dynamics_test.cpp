@@ -12,7 +12,6 @@
 #include <string>
 
 #include "drop_dynamics_support.hpp"
-#include "meniscus/validation/flying_particles.hpp"
 
 namespace meniscus {
 namespace {
@@ -82,12 +81,7 @@ TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
     if (d.time > 2.0 * end / 3.0) late_peak = std::max(late_peak, d.kinetic_energy);
     sim.step(end);
   }
-  FramePositions frame;
-  frame.dimension = 3;
-  const auto& p = sim.particles();
-  for (std::size_t i = 0; i < p.owned; ++i)
-    for (int k = 0; k < 3; ++k) frame.coordinates.push_back(p.position[i][k]);
-  const FlyingParticles off = count_flying_particles(frame, c.discretization.spacing);
+  const FlyingParticles off = testing::flying_particles(sim, c.discretization.spacing);
   std::printf("reduced cube, 1728 particles: largest speed %.3g m/s, kinetic energy peaks %.3g "
               "(first third) and %.3g J (last third), ratio %.3f; volume drift %.3g; %zu "
               "particles off\n",

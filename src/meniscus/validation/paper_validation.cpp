@@ -1320,15 +1320,15 @@ bool refuse(std::string* why, std::string reason) {
 
 // Whether `run_dir`'s case.toml reads back to the spec's resolved case; `why` says what did not.
 bool same_resolved_case(const PaperRunSpec& spec, const fs::path& run_dir, std::string* why) {
-  const auto no = [&](std::string reason) { return refuse(why, std::move(reason)); };
   std::error_code ec;
-  if (!fs::is_regular_file(run_dir / "case.toml", ec)) return no("no case.toml");
+  if (!fs::is_regular_file(run_dir / "case.toml", ec)) return refuse(why, "no case.toml");
   try {
     const Case previous = read_case_file(run_dir / "case.toml");
     const Case wanted = read_case_file(spec.case_file, spec.overrides);
-    if (!same_case(previous, wanted)) return no("its case.toml differs from this run's case");
+    if (!same_case(previous, wanted))
+      return refuse(why, "its case.toml differs from this run's case");
   } catch (const std::exception& e) {
-    return no(std::string("its case.toml cannot be read: ") + e.what());
+    return refuse(why, std::string("its case.toml cannot be read: ") + e.what());
   }
   if (why != nullptr) why->clear();
   return true;
@@ -1347,12 +1347,12 @@ std::string summary_status(const fs::path& run_dir) {
 }  // namespace
 
 bool reusable_run(const PaperRunSpec& spec, const fs::path& run_dir, std::string* why) {
-  const auto no = [&](std::string reason) { return refuse(why, std::move(reason)); };
   std::error_code ec;
-  if (!fs::is_regular_file(run_dir / "summary.json", ec)) return no("no summary.json");
+  if (!fs::is_regular_file(run_dir / "summary.json", ec)) return refuse(why, "no summary.json");
   if (summary_status(run_dir) != "complete")
-    return no("summary.json does not say \"status\": \"complete\"");
-  if (!fs::is_regular_file(run_dir / "diagnostics.csv", ec)) return no("no diagnostics.csv");
+    return refuse(why, "summary.json does not say \"status\": \"complete\"");
+  if (!fs::is_regular_file(run_dir / "diagnostics.csv", ec))
+    return refuse(why, "no diagnostics.csv");
   return same_resolved_case(spec, run_dir, why);
 }
 
