@@ -379,6 +379,8 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
   const CoverageCertificate cert = CoverageCertificate::geodesic(4);
   CoverageCertificate all_caps = cert;
   all_caps.near_fraction = 0.0;
+  CoverageCertificate wide_near = cert;  // the detection's reach at r = dx
+  wide_near.near_fraction = 0.8;
   std::size_t certified = 0, interior = 0, total = 0, surface_rims = 0, rims_held = 0;
   for (double r : {0.87, kRadius, 1.4, 2.0}) {
     for (const Layout3& l : layouts) {
@@ -402,6 +404,21 @@ TEST(Surface3DCoverage, PrefilterNeverChangesAResult) {
         ASSERT_EQ(a.uncovered, c.uncovered) << "r " << r << " particle " << i;
         ASSERT_EQ(a.outward, c.outward);
         ASSERT_EQ(a.rim_length, c.rim_length);
+        // A particle expected on the surface skips the proof of coverage, not the rim samples.
+        for (const CoverageCertificate* k :
+             {&cert, static_cast<const CoverageCertificate*>(&wide_near)}) {
+          for (const bool expect_uncovered : {false, true}) {
+            const CoverageResult d =
+                sphere_coverage(l.s.position[i], cells.neighbours(i), l.s.position, r * l.h,
+                                scratch, k, expect_uncovered);
+            ASSERT_EQ(a.uncovered, d.uncovered) << "r " << r << " particle " << i;
+            ASSERT_EQ(a.outward, d.outward);
+            ASSERT_EQ(a.rim_length, d.rim_length);
+            if (expect_uncovered) {
+              EXPECT_FALSE(d.certified);
+            }
+          }
+        }
         certified += b.certified;
         interior += !a.uncovered;
         ++total;
@@ -602,7 +619,8 @@ TEST(Surface3DFit, SurfacePlaneNormal) {
   EXPECT_LT(angle_deg(surface_plane_normal(plane, V3(0, 0, -1)), V3(0.3, -0.2, -1.0)), 1e-9);
   const std::vector<V3> line = {V3(0, 0, 0), V3(1, 1, 0), V3(2, 2, 0), V3(3, 3, 0)};
   EXPECT_EQ(surface_plane_normal(line, V3(0, 0, 1)), V3::Zero());
-  EXPECT_EQ(surface_plane_normal(std::vector<V3>{V3(0, 0, 0), V3(1, 0, 0)}, V3(0, 0, 1)), V3::Zero());
+  EXPECT_EQ(surface_plane_normal(std::vector<V3>{V3(0, 0, 0), V3(1, 0, 0)}, V3(0, 0, 1)),
+            V3::Zero());
 }
 
 // A surface particle whose neighbours lie to one side (as under the flattened pole of a 3D
@@ -611,7 +629,9 @@ TEST(Surface3DFit, SurfacePlaneNormal) {
 // neighbours' plane. (In the collision, tilts near 90 degrees gave 100/dx.)
 TEST(Surface3DFit, LopsidedNeighboursTiltThePaperFrameNotTheSurfacePlane) {
   const double h = 1.0, spacing = 0.7, radius = 8.0;
-  auto cap = [&](double x, double y) { return std::sqrt(radius * radius - x * x - y * y) - radius; };
+  auto cap = [&](double x, double y) {
+    return std::sqrt(radius * radius - x * x - y * y) - radius;
+  };
   ParticleStore<3> s;
   std::vector<V3> det;
   auto add = [&](const V3& x, bool surface) {
@@ -643,20 +663,26 @@ TEST(Surface3DFit, LopsidedNeighboursTiltThePaperFrameNotTheSurfacePlane) {
   }
   origin /= count;
   EXPECT_GT(angle_deg(-origin, V3(0, 0, 1)), 55.0);
-  const InterfaceFit paper = fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
+  const InterfaceFit paper =
+      fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
   fp.plane_frame_below_cosine = 1.0;
-  const InterfaceFit plane = fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
+  const InterfaceFit plane =
+      fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
   fp.plane_frame_below_cosine = plane_frame_below_cosine("guarded");  // z' 60 degrees off: replaced
-  const InterfaceFit guarded = fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
+  const InterfaceFit guarded =
+      fit_interface_3d(0, s.position, s.surface, det, cells.neighbours(0), fp, scratch);
   EXPECT_EQ(guarded.curvature, plane.curvature);
   const double truth = 2.0 / radius;  // total curvature, positive on a convex surface
   EXPECT_EQ(plane.status, FitStatus::kOk);
   EXPECT_LT(std::abs(plane.curvature - truth), 0.01 * truth) << plane.curvature;
   EXPECT_LT(angle_deg(plane.normal, V3(0, 0, 1)), 0.5);
   // The paper frame's fit is far off.
-  EXPECT_GT(std::abs(paper.curvature - truth), 10.0 * std::abs(plane.curvature - truth)) << paper.curvature;
-  std::printf("lopsided stencil: z' tilted %.1f deg; curvature paper frame %.4g, surface plane %.4g, truth %.4g\n",
-              angle_deg(-origin, V3(0, 0, 1)), paper.curvature, plane.curvature, truth);
+  EXPECT_GT(std::abs(paper.curvature - truth), 10.0 * std::abs(plane.curvature - truth))
+      << paper.curvature;
+  std::printf(
+      "lopsided stencil: z' tilted %.1f deg; curvature paper frame %.4g, surface plane %.4g, truth "
+      "%.4g\n",
+      angle_deg(-origin, V3(0, 0, 1)), paper.curvature, plane.curvature, truth);
 }
 
 // All surface neighbours on one line: the moment matrix of every basis is singular (or, nearly

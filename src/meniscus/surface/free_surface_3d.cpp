@@ -51,6 +51,16 @@ void require_radius(const CellList<3>& cells, double needed, const char* what) {
   }
 }
 
+// The certificate's first try uses the caps of the neighbours closer than near_fraction * 2 r.
+// The best reach depends on how many spacings r is. Detection time of the paper's cases over
+// their first 30-60 steps, one thread: r = dx (3D drop) 0.6 / 0.7 / 0.8 / 0.9 -> 3.21 / 2.96 /
+// 2.80 / 2.86 s; r = 1.15 dx (same drop) 0.55 / 0.65 / 0.75 -> 2.53 / 2.29 / 2.46 s; r = 1.3 dx
+// (cube) 0.4 / 0.5 / 0.6 -> 2.02 / 2.03 / 2.33 s and (head-on collision) 0.45 / 0.5 / 0.6 ->
+// 3.87 / 3.42 / 3.55 s. This line through the three optima; the result does not depend on it.
+double near_fraction(double radius, double spacing) {
+  return std::clamp(1.8 - radius / spacing, 0.4, 0.9);
+}
+
 // With no neighbour within 2 r the uncovered set (the whole sphere) has no boundary; such a
 // particle counts a great circle, the boundary of a half-uncovered sphere.
 constexpr double kIsolatedRim = 6.283185307179586;
@@ -87,7 +97,9 @@ FreeSurface<3>::FreeSurface(const SurfaceParams& params)
     throw std::invalid_argument("free surface (3D): detection_radius must be > 0");
   }
   const double spacing = params.spacing > 0.0 ? params.spacing : params.smoothing_length;
-  flat_face_exposure_ = flat_face_rim(params.detection_radius * params.smoothing_length, spacing);
+  const double r = params.detection_radius * params.smoothing_length;
+  flat_face_exposure_ = flat_face_rim(r, spacing);
+  work_->certificate.near_fraction = near_fraction(r, spacing);
 }
 
 template <>
@@ -111,8 +123,8 @@ void FreeSurface<3>::detect(ParticleStore<3>& store, const CellList<3>& cells) {
 #pragma omp parallel for schedule(dynamic, 32)
   for (std::size_t i = 0; i < owned; ++i) {
     SphereCoverageScratch& s = work_->coverage[static_cast<std::size_t>(omp_get_thread_num())];
-    const CoverageResult c =
-        sphere_coverage(positions[i], cells.neighbours(i), positions, r, s, &work_->certificate);
+    const CoverageResult c = sphere_coverage(positions[i], cells.neighbours(i), positions, r, s,
+                                             &work_->certificate, store.surface[i] != 0);
     store.surface[i] = c.uncovered ? 1 : 0;
     store.normal[i] = c.uncovered ? c.outward : Vec<3>::Zero();
     store.exposure[i] =

@@ -128,12 +128,22 @@ bool rim_held(const CoverageCertificate& cert, SphereCoverageScratch& s, std::si
   // v(phi) . u_k = A_k + bc_k cos phi + bs_k sin phi, and rhs_k = cos a_k - A_k.
   for (std::size_t k = 0; k < m; ++k) s.rim_hold[k] = s.rhs[k] + s.ksin[k] * dlt + 1e-12;
   s.rim_hold[j] = kHuge;  // its own rim
-  for (int q = 0; q < CoverageCertificate::kRimSamples; ++q) {
-    const double c = cert.rim_cos[q], sn = cert.rim_sin[q];
-    double best = -kHuge;
-    for (std::size_t k = 0; k < m; ++k)
-      best = std::max(best, s.bc[k] * c + s.bs[k] * sn - s.rim_hold[k]);
-    if (!(best > 0.0)) return false;
+  // Eight samples at a time, the caps outside: the inner loop vectorises, and a rim that bounds
+  // a gap (most rims of a surface particle) is still given up after its first unheld block.
+  constexpr int kBlock = 8;
+  static_assert(CoverageCertificate::kRimSamples % kBlock == 0);
+  for (int q0 = 0; q0 < CoverageCertificate::kRimSamples; q0 += kBlock) {
+    const double* c = cert.rim_cos.data() + q0;
+    const double* sn = cert.rim_sin.data() + q0;
+    std::array<double, kBlock> best;
+    best.fill(-kHuge);
+    for (std::size_t k = 0; k < m; ++k) {
+      const double bc = s.bc[k], bs = s.bs[k], hold = s.rim_hold[k];
+      for (int b = 0; b < kBlock; ++b) best[b] = std::max(best[b], bc * c[b] + bs * sn[b] - hold);
+    }
+    for (int b = 0; b < kBlock; ++b) {
+      if (!(best[b] > 0.0)) return false;
+    }
   }
   return true;
 }
@@ -215,11 +225,13 @@ void SphereCoverageScratch::reserve(std::size_t neighbours) {
 
 CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32_t> neighbours,
                                std::span<const Vec<3>> positions, double radius,
-                               SphereCoverageScratch& s, const CoverageCertificate* cert) {
+                               SphereCoverageScratch& s, const CoverageCertificate* cert,
+                               bool expect_uncovered) {
   CoverageResult result;
   const double two_r = 2.0 * radius;
-  const bool near_first = cert != nullptr && cert->near_fraction > 0.0;
-  if (cert != nullptr) std::fill(s.best.begin(), s.best.begin() + cert->x.size(), -kHuge);
+  const bool prove = cert != nullptr && !expect_uncovered;
+  const bool near_first = prove && cert->near_fraction > 0.0;
+  if (prove) std::fill(s.best.begin(), s.best.begin() + cert->x.size(), -kHuge);
   if (near_first) {
     // Most interior particles: proved covered by their nearest neighbours alone, before the caps
     // of the farther ones (the larger part of a list to 2 r) are built at all.
@@ -241,7 +253,7 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
     if (neighbour_cap(dx, dx.norm(), radius, s.caps[n])) ++n;
   }
   if (n == 0) return result;  // no neighbour: uncovered, no direction
-  if (cert != nullptr) {
+  if (prove) {
     // The far caps hold what the near ones left. A cap on the boundary between the two passes
     // may be used twice or not at all: either way, a proof found is a proof.
     if (remaining_held(*cert, std::span(s.caps.data(), n), near_first ? cert->near_fraction : -1.0,

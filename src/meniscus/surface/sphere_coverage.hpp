@@ -106,10 +106,14 @@ inline constexpr double kCoverageCoincident = 1e-12;
 
 // Coverage of the sphere of radius `radius` about `centre` by the spheres (same radius) of the
 // listed neighbours; neighbours at 2 r or beyond are ignored. `scratch` must have been reserved
-// for at least neighbours.size() entries. `certificate` (optional) is tried first.
+// for at least neighbours.size() entries. `certificate` (optional) is tried first, unless
+// `expect_uncovered` (the particle was on the surface at the last detection, so the proof would
+// most likely fail after doing most of its work); its rim samples serve the exact test either
+// way. Neither changes the result, only its cost and the `certified` and `caps` diagnostics.
 CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32_t> neighbours,
                                std::span<const Vec<3>> positions, double radius,
                                SphereCoverageScratch& scratch,
-                               const CoverageCertificate* certificate = nullptr);
+                               const CoverageCertificate* certificate = nullptr,
+                               bool expect_uncovered = false);
 
 }  // namespace meniscus
