@@ -88,7 +88,9 @@ struct CoverageCertificate {
   // The exact test of a surface particle goes rim by rim. A rim is proved covered (it bounds no
   // uncovered point, so it adds nothing) when each of kRimSamples equal arcs of it lies inside one
   // other cap; its arcs, an acos and an atan2 per cutting cap and a sort, are then skipped.
-  static constexpr int kRimSamples = 32;
+  // 16: detection of the 3D drop and off-centre collision (40 steps) 0.94-0.95 of its time
+  // with 32 and 0.96-1.02 of it with 8 or 24; 64 is 1.17.
+  static constexpr int kRimSamples = 16;
   std::array<double, kRimSamples> rim_cos{}, rim_sin{};  // of the samples' angles 2 pi q / S
   std::vector<Vec<3>> directions;
   std::vector<double> x, y, z;              // the same by component, for the vectorised test
