@@ -263,15 +263,14 @@ CoverageResult sphere_coverage(const Vec<3>& centre, std::span<const std::uint32
   }
 
   // Largest caps first (ties by neighbour order), so a cap only needs testing against kept ones.
-  for (std::size_t k = 0; k < n; ++k) s.order[k] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < n; ++k) s.order[k] = {s.caps[k].cos_a, static_cast<std::uint32_t>(k)};
   std::sort(s.order.begin(), s.order.begin() + static_cast<std::ptrdiff_t>(n),
-            [&](std::uint32_t a, std::uint32_t b) {
-              const double ca = s.caps[a].cos_a, cb = s.caps[b].cos_a;
-              return ca < cb || (ca == cb && a < b);
+            [](const CapRank& a, const CapRank& b) {
+              return a.cos_a < b.cos_a || (a.cos_a == b.cos_a && a.index < b.index);
             });
   std::size_t m = 0;
   for (std::size_t q = 0; q < n; ++q) {
-    const SphereCap& c = s.caps[s.order[q]];
+    const SphereCap& c = s.caps[s.order[q].index];
     bool inside = false;
     for (std::size_t p = 0; p < m && !inside; ++p) {
       const SphereCap& big = s.kept[p];

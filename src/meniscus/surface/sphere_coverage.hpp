@@ -43,6 +43,11 @@ struct SphereCap {
   double cos_a = 0.0, sin_a = 0.0;
 };
 
+struct CapRank {  // a cap's sort key beside it, so the sort reads no cap
+  double cos_a = 0.0;
+  std::uint32_t index = 0;
+};
+
 struct RimArc {
   double begin = 0.0, end = 0.0;  // phi, begin in [0, 2 pi), end <= 2 pi
 };
@@ -57,7 +62,7 @@ struct SphereCoverageScratch {
   std::vector<double> kx, ky, kz, kcos, ksin;  // the kept caps' axes, cos a and sin a
   std::vector<double> bc, bs, rhs;             // one rim against every kept cap
   std::vector<double> rim_hold;                // its threshold per cap for the rim samples
-  std::vector<std::uint32_t> order;
+  std::vector<CapRank> order;
   std::vector<RimArc> arcs;
 
   void reserve(std::size_t neighbours);
