@@ -175,6 +175,13 @@ TEST(Sweep, RangeParsingAndValues) {
   EXPECT_EQ(sweep_values(r), (std::vector<double>{0.5, 0.75, 1.0}));
   EXPECT_EQ(sweep_values(parse_sweep_range("a=2:9:1")), std::vector<double>{2.0});
   EXPECT_EQ(sweep_values(parse_sweep_range("a=0.1:0.3:3")).back(), 0.3);  // the end exactly
+  // The values a user would type, not their binary rounding (0.1 + 2 * 0.1 is not 0.3).
+  EXPECT_EQ(sweep_values(parse_sweep_range("a=0.1:0.5:5")),
+            (std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5}));
+  EXPECT_EQ(sweep_run_folder(2, 5, sweep_values(parse_sweep_range("a=0.1:0.5:5"))[2]),
+            "run_02_0.3");
+  const std::vector<double> fine = sweep_values(parse_sweep_range("a=0.5:5:8"));
+  EXPECT_EQ(fine[1], 0.5 + 1 * 4.5 / 7);  // not a short decimal: kept as computed
   for (const char* bad : {"fluid.surface_tension", "=1:2:3", "k=1:2", "k=1:2:3:4", "k=a:2:3",
                           "k=1:2:0", "k=1:2:2.5", "k=1:inf:2"}) {
     EXPECT_THROW(parse_sweep_range(bad), std::invalid_argument) << bad;

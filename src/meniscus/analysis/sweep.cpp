@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 #include "meniscus/analysis/theory.hpp"
@@ -107,9 +108,19 @@ std::vector<double> sweep_values(const SweepRange& range) {
   std::vector<double> v;
   for (int i = 0; i < range.count; ++i) {
     // The last value is hi itself, not lo + (count - 1) * step with its rounding.
-    v.push_back(i + 1 == range.count && range.count > 1
-                    ? range.hi
-                    : range.lo + i * (range.hi - range.lo) / std::max(1, range.count - 1));
+    double x = i + 1 == range.count && range.count > 1
+                   ? range.hi
+                   : range.lo + i * (range.hi - range.lo) / std::max(1, range.count - 1);
+    // A value within a few units in the last place of a 15-digit decimal is that decimal, so
+    // that 0.1:0.5:5 gives 0.3, not 0.30000000000000004 (in the run's --set, its folder's name
+    // and the table); any other value (0.5 + 4.5 / 7) is left as it is.
+    const std::string digits = fmt::format("{:.15g}", x);
+    double rounded = x;
+    std::from_chars(digits.data(), digits.data() + digits.size(), rounded);
+    if (std::abs(rounded - x) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(x)) {
+      x = rounded;
+    }
+    v.push_back(x);
   }
   return v;
 }
