@@ -55,6 +55,7 @@ struct ModeTwo {
   DampedFit fit;
   double omega_theory = 0.0;
   double rel_error = 0.0;
+  long steps = 0, detections = 0;  // of the run
 };
 
 // Runs to `end` and fits the mode-2 signal.
@@ -75,6 +76,8 @@ ModeTwo measure_mode_two(const Case& c, double end) {
   m.omega_theory = rayleigh_frequency(Dim, 2, c.fluid.surface_tension, c.fluid.density,
                                       equivalent_radius(Dim, volume0));
   m.rel_error = m.fit.omega / m.omega_theory - 1.0;
+  m.steps = sim.steps();
+  m.detections = sim.detections();
   std::printf(
       "%dD mode 2, %zu particles: omega %.2f +- %.2f rad/s, Rayleigh %.2f, error %+.4f, "
       "damping %.2f 1/s, fit rms %.3f\n",

@@ -2,7 +2,8 @@
 // run in a few minutes: the static Laplace pressure in 2D and 3D, the mode-2 frequency of a
 // reduced 3D drop (within 5 %), of a 2D drop at R = 32 dx started with a mode-2 velocity from
 // the round drop (within 3 %), and of the paper's 798-particle drop as its case file runs it,
-// one period (within 3 %); and the cube's case file at twice its spacing, which must stay whole
+// one period (within 3 %), with detection once per step or at every evaluation (the same
+// omega within 0.1 %); and the cube's case file at twice its spacing, which must stay whole
 // and settle. The paper's 3224-particle target, which this code does not meet yet, is a
 // "validation"-label test in tests/validation/; numbers in docs/validation.md.
 #include <gtest/gtest.h>
@@ -53,6 +54,21 @@ TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
   // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured +1.14 % (9 s in ctest on this 2-core machine).
   const auto m = testing::measure_case_file_mode_two<2>("oscillating_drop_2d.toml", 0.0135);
   EXPECT_NEAR(m.rel_error, 0.0, 0.03);
+}
+
+TEST(DropDynamics, DetectionOncePerStepKeepsTheFrequencyOfDetectionPerEvaluation2d) {
+  // The 798-particle drop's period both ways: [surface] detection = "per_step" (the default)
+  // runs half the coverage tests and must not move omega by more than 0.1 % (measured
+  // 489.70 against 489.65 rad/s).
+  Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
+                          "oscillating_drop_2d.toml");
+  c.surface.detection = "per_step";
+  const auto once = measure_mode_two<2>(c, 0.0135);
+  c.surface.detection = "per_evaluation";
+  const auto twice = measure_mode_two<2>(c, 0.0135);
+  EXPECT_EQ(once.detections, once.steps + 1);  // the initial state, then once per step
+  EXPECT_EQ(twice.detections, 2 * twice.steps + 1);
+  EXPECT_NEAR(once.fit.omega / twice.fit.omega, 1.0, 1e-3);
 }
 
 TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {

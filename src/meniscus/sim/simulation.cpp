@@ -87,6 +87,7 @@ void Simulation<Dim>::init(const Case& c) {
                                    c.smoothing_length(), plane_frame_below_cosine(c.surface.frame),
                                    c.discretization.spacing});
     force_onset_ = c.surface.force_onset;
+    detect_at_prediction_ = c.surface.detection == "per_evaluation";
     wide_detection_ = detection_list_radius() > list_radius() * (1.0 + 1e-12);
     surface_tension_ = c.fluid.surface_tension;
     smoothing_passes_ = static_cast<int>(c.surface.smoothing);
@@ -166,10 +167,13 @@ void Simulation<Dim>::rebuild_neighbours() {
 }
 
 template <int Dim>
-void Simulation<Dim>::evaluate() {
+void Simulation<Dim>::evaluate(bool detect) {
   const std::size_t owned = store_.owned;
   StageClock clock;
-  if (surface_) surface_->detect(store_, detection_cells());
+  if (surface_ && detect) {
+    surface_->detect(store_, detection_cells());
+    ++detections_;
+  }
   clock.charge(stage_seconds_.detection);
   if (!params_.continuity) {
     summation_density(store_, cells_, kernel_, density_next_, density_work_, shepard_);  // Eqs 1-2
@@ -274,7 +278,9 @@ void Simulation<Dim>::step(double until) {
     lists += omp_get_wtime() - t0;
     ++skin_rebuilds_;
   }
-  evaluate();
+  // The lists are not reordered within the step, so the flags of its start still index the
+  // same particles.
+  evaluate(detect_at_prediction_);
   // The mid-step force and velocity are the ones that advance the velocities over dt.
   if (surface_ && surface_tension_ > 0.0) surface_work_ += dt * surface_force_power(store_, energy_sums_);
   correct_full_step(store_, dt, params_.continuity);

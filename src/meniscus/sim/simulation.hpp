@@ -15,9 +15,13 @@
 //   7. momentum and XSPH position rate (Eqs 3-4), and d rho/dt for the continuity density.
 // After each step, with [discretization] shifting > 0, particles are shifted
 // (particle_shifting.hpp) and the lists rebuilt before the step's final evaluation.
-// Detection and reconstruction run at every evaluation, the predictor's included: the surface
-// flags decide the density of Eq 2 there, and the corrector is second order only if the force
-// it averages in is the force of the predicted geometry, not a copy of the old one.
+// Reconstruction runs at every evaluation, the predictor's included: the corrector is second
+// order only if the force it averages in is the force of the predicted geometry, not a copy of
+// the old one. Detection runs once per step, on the step's final state, as in the paper ("every
+// step", NOTES.md), with [surface] detection = "per_step": over half a step a particle moves a
+// few thousandths of h, the surface layer does not change, and the predictor's evaluation keeps
+// the flags (and the exposure) of the step's start. "per_evaluation" detects at the predicted
+// state too, at twice the cost (docs/performance.md measures both).
 // Neighbour lists are rebuilt once per step with a skin, so that they stay exact for the
 // predicted state as long as no particle moves more than half the skin (checked each step).
 #include <cstddef>
@@ -125,6 +129,9 @@ class Simulation {
   double removed_net_force() const { return removed_net_force_; }
   const ConnectedPieces& pieces() const { return pieces_; }
   const StageSeconds& stage_seconds() const { return stage_seconds_; }
+  // Coverage tests run since construction (one per step and one per refresh with
+  // detection = "per_step"; with "per_evaluation", two per step).
+  long detections() const { return detections_; }
 
   // Bytes held by particles and neighbour lists.
   std::size_t bytes() const;
@@ -133,7 +140,8 @@ class Simulation {
   void rebuild_neighbours();
   void build_lists();
   void label_pieces();  // pieces_ on the current lists, if they changed
-  void evaluate();
+  // `detect`: run the coverage test first; false keeps the surface flags as they are.
+  void evaluate(bool detect = true);
   void check_finite(const char* stage) const;
   // The first owned particle with a non-finite or out-of-range value, and what is wrong with
   // it; {owned, nullptr} when all are good. Accelerations only with `acceleration`.
@@ -172,6 +180,8 @@ class Simulation {
   ShepardControl shepard_;
   std::optional<FreeSurface<Dim>> surface_;
   double surface_tension_ = 0.0;
+  bool detect_at_prediction_ = false;  // [surface] detection = "per_evaluation"
+  long detections_ = 0;
   bool correct_momentum_ = false;
   ConnectedPieces pieces_;
   bool pieces_stale_ = true;  // the lists changed since pieces_ was labelled
