@@ -250,7 +250,7 @@ void expect_thread_count_independent(const char* surface_model) {
 
 TEST(Conservation, ThreadCountIndependent2D) { expect_thread_count_independent<2>("none"); }
 TEST(Conservation, ThreadCountIndependent3D) { expect_thread_count_independent<3>("none"); }
-// With detection (once per step), Eq 2's fixed point and reconstruction in every evaluation.
+// With detection, Eq 2's fixed point and reconstruction in every evaluation.
 TEST(Conservation, ThreadCountIndependentWithSurface2D) { expect_thread_count_independent<2>("zhang2010"); }
 TEST(Conservation, ThreadCountIndependentWithSurface3D) { expect_thread_count_independent<3>("zhang2010"); }
 

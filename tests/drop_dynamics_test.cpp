@@ -57,8 +57,8 @@ TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
 }
 
 TEST(DropDynamics, DetectionOncePerStepKeepsTheFrequencyOfDetectionPerEvaluation2d) {
-  // The 798-particle drop's period both ways: [surface] detection = "per_step" (the default)
-  // runs half the coverage tests and must not move omega by more than 0.1 % (measured
+  // The 798-particle drop's period both ways: [surface] detection = "per_step" (its case
+  // file's) runs half the coverage tests and must not move omega by more than 0.1 % (measured
   // 489.70 against 489.65 rad/s).
   Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
                           "oscillating_drop_2d.toml");

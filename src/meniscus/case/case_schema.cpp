@@ -227,7 +227,7 @@ std::vector<KeySpec> build_schema() {
        .presence = P::kDefault,
        .default_value = std::string("zhang2010"),
        .choices = {"zhang2010", "none"},
-       .description = "free-surface treatment: zhang2010 (detection every step, Shepard "
+       .description = "free-surface treatment: zhang2010 (detection every evaluation, Shepard "
                       "density on the surface (Eq 2), interface reconstruction) or none (plain "
                       "summation density everywhere)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.model = as_string(v); },
@@ -244,11 +244,12 @@ std::vector<KeySpec> build_schema() {
   add({.path = "surface.detection",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("per_step"),
-       .choices = {"per_step", "per_evaluation"},
-       .description = "when the coverage test runs: per_step (once per step, on the step's "
-                      "final state; the predictor's evaluation keeps those flags) or "
-                      "per_evaluation (at the predicted state too; twice the detection time)",
+       .default_value = std::string("per_evaluation"),
+       .choices = {"per_evaluation", "per_step"},
+       .description = "when the coverage test runs: per_evaluation (at the predicted state "
+                      "and at the step's end) or per_step (once per step, at its end; the "
+                      "predictor's evaluation keeps those flags: half the detection time, but "
+                      "the square's corners then blow up)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.detection = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.detection; }});
   add({.path = "surface.detection_radius",

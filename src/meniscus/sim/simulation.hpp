@@ -17,11 +17,12 @@
 // (particle_shifting.hpp) and the lists rebuilt before the step's final evaluation.
 // Reconstruction runs at every evaluation, the predictor's included: the corrector is second
 // order only if the force it averages in is the force of the predicted geometry, not a copy of
-// the old one. Detection runs once per step, on the step's final state, as in the paper ("every
-// step", NOTES.md), with [surface] detection = "per_step": over half a step a particle moves a
-// few thousandths of h, the surface layer does not change, and the predictor's evaluation keeps
-// the flags (and the exposure) of the step's start. "per_evaluation" detects at the predicted
-// state too, at twice the cost (docs/performance.md measures both).
+// the old one. Detection runs there too by default (the surface flags decide the density of
+// Eq 2). [surface] detection = "per_step" detects once per step, on the step's final state, and
+// the predictor's evaluation keeps those flags (and the exposure): half the detection time, and
+// the same results where the surface layer does not change within a half step (the drops and
+// collisions of cases/); where it does, at the square's corners, the run blows up at 1.8 ms
+// (docs/performance.md).
 // Neighbour lists are rebuilt once per step with a skin, so that they stay exact for the
 // predicted state as long as no particle moves more than half the skin (checked each step).
 #include <cstddef>
@@ -129,8 +130,8 @@ class Simulation {
   double removed_net_force() const { return removed_net_force_; }
   const ConnectedPieces& pieces() const { return pieces_; }
   const StageSeconds& stage_seconds() const { return stage_seconds_; }
-  // Coverage tests run since construction (one per step and one per refresh with
-  // detection = "per_step"; with "per_evaluation", two per step).
+  // Coverage tests run since construction: one per refresh, then two per step ("per_evaluation")
+  // or one ("per_step").
   long detections() const { return detections_; }
 
   // Bytes held by particles and neighbour lists.
