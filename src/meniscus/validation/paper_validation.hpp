@@ -33,14 +33,12 @@ namespace meniscus {
 const std::vector<std::string>& paper_validation_groups();
 
 // Throughputs behind the time estimates: particle-steps per second on one core of the machine
-// the report was developed on, with surface tension on. Rounded from `scripts/case-timings.sh`
-// (docs/performance.md, twelfth stop of issue 4): 4.5e5-8.9e5 over the 2D case files, 6.0e4-7.3e4
-// over the 3D ones before impact; a 3D collision runs at about 4e4 once merged, so 6e4 was low
-// for it and high for the drop, and the sum came out close. The thirteenth stop's faster 3D
-// detection takes 0.84-0.89 of the time of a whole 3D run (paired runs, same results), so 3D
-// is now 6e4 / 0.88.
-inline constexpr double kParticleStepsPerSecond2d = 7.0e5;
-inline constexpr double kParticleStepsPerSecond3d = 6.8e4;
+// the report was developed on, with surface tension on, two runs at a time. Measured over the
+// full report of 2026-12-20 (docs/performance.md, fourteenth stop of issue 4; the case files
+// but the square's detect once per step): 8.9e5 over the 2D runs, 9.7e4 over the 3D ones
+// (7.1e4-7.6e4 for the collisions, 9.7e4 the cube, 1.2e5 the drops), rounded down.
+inline constexpr double kParticleStepsPerSecond2d = 8.5e5;
+inline constexpr double kParticleStepsPerSecond3d = 9.5e4;
 
 enum class PaperRunKind { kFrequency, kRelaxation, kCollision };
 
