@@ -51,7 +51,7 @@ TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
 
 TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
   // The paper's coarsest 2D drop as cases/oscillating_drop_2d.toml runs it (810 particles,
-  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured +1.14 % (9 s in ctest on this 2-core machine).
+  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured +1.15 % (9 s in ctest on this 2-core machine).
   const auto m = testing::measure_case_file_mode_two<2>("oscillating_drop_2d.toml", 0.0135);
   EXPECT_NEAR(m.rel_error, 0.0, 0.03);
 }
