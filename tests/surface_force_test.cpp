@@ -94,6 +94,41 @@ TEST(SurfaceForce, AmbientPressureAddsToSigmaKappaInEveryDelta) {
   }
 }
 
+TEST(SurfaceForce, AmbientCurvatureIsAGasPressureThatFollowsSigma) {
+  // [surface] ambient_curvature = k_a: the gas pressure sigma k_a, so one case file keeps the
+  // same fraction of its Laplace pressure at every sigma of a sweep. Against ambient_pressure
+  // set by hand to sigma k_a: the same start (the relaxed fill's Laplace pressure plus the gas's)
+  // and the same Eq 7, to the bit.
+  const double k_a = -0.5 / 4.0e-3;  // half of a 2D drop's sigma / R taken off
+  for (const double sigma : {1.0, 5.0}) {
+    SCOPED_TRACE(sigma);
+    Case by_curvature = drop_case(2, 4.0e-3, sigma);
+    by_curvature.discretization.density = "continuity";  // the fill's start is the state
+    by_curvature.surface.delta = "patch";
+    Case by_pressure = by_curvature;
+    by_curvature.surface.ambient_curvature = k_a;
+    by_pressure.surface.ambient_pressure = sigma * k_a;
+    EXPECT_EQ(by_curvature.ambient_pressure(), sigma * k_a);
+    Simulation<2> a(by_curvature, fill_bodies<2>(by_curvature));
+    Simulation<2> b(by_pressure, fill_bodies<2>(by_pressure));
+    const auto& p = a.particles();
+    const auto& q = b.particles();
+    ASSERT_EQ(p.owned, q.owned);
+    double inside = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < p.owned; ++i) {
+      EXPECT_EQ(p.density[i], q.density[i]);
+      EXPECT_EQ(p.body_force[i], q.body_force[i]);
+      if (p.position[i].norm() < 2.0e-3) {
+        inside += p.pressure[i];
+        ++n;
+      }
+    }
+    // Half the Laplace pressure sigma / R is left inside at the start.
+    EXPECT_NEAR(inside / n, 0.5 * sigma / 4.0e-3, 0.05 * sigma / 4.0e-3);
+  }
+}
+
 TEST(SurfaceForce, ClosedSphereSumsToEightPiR) {
   // With the paper's patch dx^2 and with the measured one (delta = "patch").
   for (const char* delta : {"spacing", "patch"}) {

@@ -55,6 +55,7 @@ struct SurfaceCaseParams {
   std::string momentum_correction = "per_piece";  // per_piece | per_piece_angular | none
   double interface_offset = 0.0;  // d / dx of the curvature offset (surface_force.hpp)
   double ambient_pressure = 0.0;  // Pa, of a surrounding gas on the surface (surface_force.hpp)
+  double ambient_curvature = 0.0;  // 1/m: adds sigma times it to ambient_pressure
   std::string delta = "spacing";  // spacing (1/dx, Eq 7) | kernel (surface_force.hpp)
   std::string force_spread = "surface";  // surface (Eq 7 on the surface layer) | kernel
   double force_onset = 0.0;  // exposure over which Eq 7 ramps in (0: at once; surface_force.hpp)
@@ -135,6 +136,10 @@ struct Case {
   OutputParams output;
 
   double smoothing_length() const { return discretization.spacing * discretization.smoothing_ratio; }
+  // Pa: the gas pressure on the free surface, ambient_pressure + sigma ambient_curvature.
+  double ambient_pressure() const {
+    return surface.ambient_pressure + fluid.surface_tension * surface.ambient_curvature;
+  }
   bool wants(const std::string& format) const;
 
   // Field by field, `source` included (the round trip of resolved_case_toml is tested with it).

@@ -340,6 +340,20 @@ std::vector<KeySpec> build_schema() {
                  const KeyValue& v) { c.surface.ambient_pressure = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.ambient_pressure; }});
 
+  add({.path = "surface.ambient_curvature",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = 0.0,
+       .lower = at_least(-1e6),
+       .upper = at_most(1e6),
+       .description = "1/m, the gas pressure on the free surface in units of sigma: adds sigma "
+                      "times it to ambient_pressure, so that it follows sigma through a sweep "
+                      "(-1 / (2 R): half a round 2D drop's Laplace pressure sigma / R taken "
+                      "off; -1 / R in 3D, whose Laplace pressure is 2 sigma / R)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.surface.ambient_curvature = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.ambient_curvature; }});
+
   add({.path = "surface.momentum_correction",
        .type = T::kString,
        .presence = P::kDefault,

@@ -48,8 +48,9 @@ void offset_curvature_to_interface(ParticleStore<Dim>& store, double offset);
 // Reads store.volume (set by the density stage).
 // Each function that writes Eq 7 scales it by onset_weight(store.exposure[i], onset), and adds
 // the pressure of a surrounding gas to the normal stress sigma kappa: sigma kappa + p_ambient
-// ([surface] ambient_pressure; 0: the paper's). An incompressible drop's motion does not depend
-// on it; this scheme's does (docs/validation.md, "The drop's own pressure stiffens it").
+// ([surface] ambient_pressure + sigma ambient_curvature, Case::ambient_pressure(); 0: the
+// paper's). An incompressible drop's motion does not depend on it; this scheme's does
+// (docs/validation.md, "The drop's own pressure stiffens it").
 template <int Dim>
 void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing,
                            double onset = 0.0, double ambient_pressure = 0.0);

@@ -99,7 +99,7 @@ void Simulation<Dim>::init(const Case& c) {
              : c.surface.delta == "patch" ? SurfaceDelta::kPatch
                                           : SurfaceDelta::kSpacing;
     interface_offset_ = c.surface.interface_offset * c.discretization.spacing;
-    ambient_pressure_ = c.surface.ambient_pressure;
+    ambient_pressure_ = c.ambient_pressure();
     correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction != "none";
     correct_torque_ = correct_momentum_ && c.surface.momentum_correction == "per_piece_angular";
   }
