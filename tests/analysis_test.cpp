@@ -157,6 +157,35 @@ TEST(DropTheory, RayleighFrequencies) {
   EXPECT_NEAR(rayleigh_frequency(3, 3, 1.0, 1.0, 1.0), std::sqrt(30.0), 1e-12);
 }
 
+TEST(DropTheory, CompressibleDropIsSlowerByTheHelmholtzInertia) {
+  // Small omega R / c: the leading term -x^2 / (4 n (n + 1)) (2D), -x^2 / (2 n (2n + 3)) (3D).
+  for (const int dim : {2, 3}) {
+    for (const int n : {2, 3}) {
+      const double omega_r = rayleigh_frequency(dim, n, 1.0, 1.0, 1.0);
+      const double x = 0.02;
+      const double shift =
+          compressible_rayleigh_frequency(dim, n, 1.0, 1.0, 1.0, omega_r / x) / omega_r - 1.0;
+      const double leading =
+          dim == 2 ? -x * x / (4.0 * n * (n + 1)) : -x * x / (2.0 * n * (2 * n + 3));
+      EXPECT_NEAR(shift / leading, 1.0, 1e-3) << "dim " << dim << ", n " << n;
+    }
+  }
+  // The paper's drops at sigma = 5 N/m and c = 20 m/s, against a root of the same dispersion
+  // relation found with the power series of j_2 and J_2 (outside this code).
+  const double omega3d = rayleigh_frequency(3, 2, 5.0, 1000.0, 3.42e-3);
+  EXPECT_NEAR(compressible_rayleigh_frequency(3, 2, 5.0, 1000.0, 3.42e-3, 20.0) / omega3d - 1.0,
+              -1.0431269e-3, 1e-9);
+  const double omega2d = rayleigh_frequency(2, 2, 5.0, 1000.0, 4.0e-3);
+  EXPECT_NEAR(compressible_rayleigh_frequency(2, 2, 5.0, 1000.0, 4.0e-3, 20.0) / omega2d - 1.0,
+              -7.806398e-4, 1e-9);
+  // An incompressible liquid is Rayleigh's.
+  EXPECT_NEAR(compressible_rayleigh_frequency(3, 2, 5.0, 1000.0, 3.42e-3, 1e9), omega3d, 1e-9);
+  EXPECT_THROW(compressible_rayleigh_frequency(2, 2, 5.0, 1000.0, 4.0e-3, 0.0),
+               std::invalid_argument);
+  EXPECT_THROW(compressible_rayleigh_frequency(2, 2, 5.0, 1000.0, 4.0e-3, omega2d * 4.0e-3),
+               std::invalid_argument);
+}
+
 TEST(DropTheory, DampingRatesAndRadii) {
   // nu = 1e-6 m^2/s, R = 1 mm: 3D (n - 1)(2n + 1) = 5, 2D 2 n (n - 1) = 4.
   EXPECT_NEAR(lamb_damping_rate(3, 2, 1e-6, 1e-3), 5.0, 1e-12);

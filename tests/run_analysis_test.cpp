@@ -105,6 +105,21 @@ TEST(RunAnalysis, ReleasedEllipseIsComparedWithTheInviscidDrop) {
   EXPECT_NEAR(a.rel_error_inviscid(), 0.0, 1e-7);
   EXPECT_NEAR(a.rel_error(), ratio - 1.0, 1e-7);
   EXPECT_DOUBLE_EQ(analysis_json(a)["rel_error_inviscid"].get<double>(), a.rel_error_inviscid());
+  // The weak compressibility's share, at the case's 20 m/s: below Rayleigh, and nearer it for
+  // a faster sound.
+  EXPECT_DOUBLE_EQ(a.omega_theory_compressible,
+                   compressible_rayleigh_frequency(2, 2, c.fluid.surface_tension, c.fluid.density,
+                                                   s.radius, c.fluid.sound_speed));
+  EXPECT_LT(a.omega_theory_compressible, a.omega_theory);
+  EXPECT_DOUBLE_EQ(analysis_json(a)["omega_theory_compressible"].get<double>(),
+                   a.omega_theory_compressible);
+  c.fluid.sound_speed *= 2.0;
+  const RunAnalysis faster =
+      analyze_diagnostics(parse_diagnostics_csv(synthetic_csv(s), "x.csv"), c);
+  EXPECT_NEAR((faster.omega_theory_compressible / a.omega_theory - 1.0) /
+                  (a.omega_theory_compressible / a.omega_theory - 1.0),
+              0.25, 0.01);
+  c.fluid.sound_speed /= 2.0;
 
   c.bodies[0].velocity = {0.1, 0.0};
   const RunAnalysis moving =

@@ -272,6 +272,14 @@ RunAnalysis analyze_diagnostics(const DiagnosticsTable& t, const Case& c,
     a.radius = a.radius_from_mass = a.omega_theory = a.damping_rate_theory = kNaN;
     a.notes.push_back(fmt::format("no theory: {}", e.what()));
   }
+  if (a.omega_theory > 0.0) {
+    try {
+      a.omega_theory_compressible = compressible_rayleigh_frequency(
+          dim, o.mode, a.surface_tension, a.density, a.radius, c.fluid.sound_speed);
+    } catch (const std::invalid_argument& e) {
+      a.notes.push_back(fmt::format("no compressible theory: {}", e.what()));
+    }
+  }
   fit_window(t, o, a);
   compare_with_inviscid_drop(c, o, a);
 
@@ -346,6 +354,7 @@ nlohmann::json analysis_json(const RunAnalysis& a) {
   j["omega"] = fitted(&DampedFit::omega);
   j["omega_uncertainty"] = fitted(&DampedFit::omega_sigma);
   j["omega_theory"] = num(a.omega_theory);
+  j["omega_theory_compressible"] = num(a.omega_theory_compressible);
   j["rel_error"] = num(a.rel_error());
   j["rel_error_abs"] = num(std::abs(a.rel_error()));
   j["damping_rate"] = fitted(&DampedFit::gamma);

@@ -68,6 +68,9 @@ struct RunAnalysis {
   double radius = 0.0;            // equivalent radius of the first row's volume, m (the theory's R)
   double radius_from_mass = 0.0;  // that of M0 / rho0, for comparison
   double omega_theory = 0.0, damping_rate_theory = 0.0;
+  // Rayleigh's omega for a liquid of the case's sound speed (theory.hpp): how much of the error
+  // the weak compressibility alone explains. NaN where that theory does not apply.
+  double omega_theory_compressible = std::numeric_limits<double>::quiet_NaN();
   std::optional<DampedFit> fit;
   std::string fit_error;
   // The same fit over each whole period of the window in turn (period 2 pi / fit->omega, from

@@ -9,6 +9,17 @@ namespace meniscus {
 double rayleigh_frequency(int dimension, int n, double surface_tension, double density,
                           double radius);
 
+// Rayleigh's omega for a liquid of finite sound speed c (the weakly compressible fluid the
+// scheme solves; linear theory, inviscid). Inside, the potential solves the Helmholtz equation,
+// phi ~ f_n(k r) with k = omega / c (f_n = J_n in 2D, the spherical j_n in 3D), so the surface's
+// inertia grows and
+//   omega^2 = omega_R^2 * (x f_n'(x)) / (n f_n(x)),  x = omega R / c,
+// solved for omega by fixed-point iteration. For small x, omega / omega_R - 1 = -x^2 / (4 n (n+1))
+// in 2D and -x^2 / (2 n (2n+3)) in 3D. std::invalid_argument also for a non-positive sound
+// speed, or where omega_R R / c >= 1 (far from the weakly compressible regime).
+double compressible_rayleigh_frequency(int dimension, int n, double surface_tension, double density,
+                                       double radius, double sound_speed);
+
 // Amplitude damping rate of mode n at weak viscosity, nu = mu / rho the kinematic viscosity:
 //   3D (Lamb) gamma = (n - 1) (2n + 1) nu / R^2,
 //   2D        gamma = 2 n (n - 1) nu / R^2,

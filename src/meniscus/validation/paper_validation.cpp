@@ -809,8 +809,10 @@ void md_frequency(std::string& md, const PaperValidation& v) {
       "noise. Rayleigh's omega is the limit of zero amplitude: \"inviscid drop\" is the same fit "
       "over the same window of the inviscid drop released from the same ellipse or spheroid, "
       "solved to spectral accuracy (`meniscus analyze`, analysis/inviscid_drop.hpp), so \"rel. "
-      "error against it\" is the discretisation's error without the amplitude's own shift. The "
-      "targets stay the paper's measure, against Rayleigh.\n\n",
+      "error against it\" is the discretisation's error without the amplitude's own shift. \"At "
+      "the case's c\" is Rayleigh's omega for a liquid of the case's sound speed (linear theory, "
+      "analysis/theory.hpp): the weak compressibility's own share. The targets stay the "
+      "paper's measure, against Rayleigh.\n\n",
       v.options.periods_2d, v.options.periods_3d);
   for (const FrequencyGroup& g : frequency_groups()) {
     if (!has_group(v, g.group)) continue;
@@ -819,9 +821,9 @@ void md_frequency(std::string& md, const PaperValidation& v) {
     md +=
         "| sigma (N/m) | omega fit (rad/s) | +- | omega theory (rad/s) | rel. error | "
         "each whole period alone | inviscid drop / theory - 1 | rel. error against it | "
-        "damping fit (1/s) | +- | viscous theory (1/s) | periods | particles | wall (s) | "
-        "status |\n";
-    md += "|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+        "at the case's c / theory - 1 | damping fit (1/s) | +- | viscous theory (1/s) | "
+        "periods | particles | wall (s) | status |\n";
+    md += "|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const PaperRunResult* r : runs) {
       const bool fit = r->completed && r->analysis && r->analysis->fit;
       const DampedFit* f = fit ? &*r->analysis->fit : nullptr;
@@ -839,14 +841,18 @@ void md_frequency(std::string& md, const PaperValidation& v) {
       }
       const double shift =
           fit ? r->analysis->omega_inviscid / r->analysis->omega_theory - 1.0 : kNaN;
+      const double sound_shift =
+          r->analysis ? r->analysis->omega_theory_compressible / r->analysis->omega_theory - 1.0
+                      : kNaN;
       md += fmt::format(
-          "| {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+          "| {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
           r->spec.surface_tension, f ? num(f->omega, "{:.2f}") : "-",
           f ? num(f->omega_sigma, "{:.2g}") : "-",
           r->analysis ? num(r->analysis->omega_theory, "{:.2f}") : "-",
           fit ? num(r->analysis->rel_error(), "{:+.4f}") : "-", periods.empty() ? "-" : periods,
           num(shift, "{:+.4f}"), fit ? num(r->analysis->rel_error_inviscid(), "{:+.4f}") : "-",
-          f ? num(f->gamma, "{:.3g}") : "-", f ? num(f->gamma_sigma, "{:.2g}") : "-",
+          num(sound_shift, "{:+.5f}"), f ? num(f->gamma, "{:.3g}") : "-",
+          f ? num(f->gamma_sigma, "{:.2g}") : "-",
           r->analysis ? num(r->analysis->damping_rate_theory, "{:.3g}") : "-",
           f ? num(f->periods, "{:.2f}") : "-",
           r->particles > 0 ? fmt::format("{}", r->particles) : "-", num(r->wall_seconds, "{:.0f}"),
@@ -1621,6 +1627,8 @@ std::string paper_json(const PaperValidation& v) {
            {"omega", fit ? J(r->analysis->fit->omega) : J()},
            {"omega_uncertainty", fit ? J(r->analysis->fit->omega_sigma) : J()},
            {"omega_theory", r->analysis ? jnum(r->analysis->omega_theory) : J()},
+           {"omega_theory_compressible",
+            r->analysis ? jnum(r->analysis->omega_theory_compressible) : J()},
            {"rel_error", fit ? jnum(r->analysis->rel_error()) : J()},
            {"omega_inviscid", fit ? jnum(r->analysis->omega_inviscid) : J()},
            {"rel_error_inviscid", fit ? jnum(r->analysis->rel_error_inviscid()) : J()},
