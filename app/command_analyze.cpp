@@ -36,8 +36,7 @@ std::string analysis_text(const std::string& dir, const RunAnalysis& a) {
   row("omega (fit)", f ? f->omega : nan, f ? f->omega_sigma : nan, "rad/s");
   row(fmt::format("omega (theory, n = {})", a.mode), a.omega_theory, nan, "rad/s");
   row("  at the case's sound speed", a.omega_theory_compressible, nan, "rad/s");
-  row("  its shift from Rayleigh's",
-      a.omega_theory > 0 ? a.omega_theory_compressible / a.omega_theory - 1.0 : nan, nan, "");
+  row("  its shift from Rayleigh's", a.sound_speed_shift(), nan, "");
   row("relative error of omega", a.rel_error(),
       f && a.omega_theory > 0 ? f->omega_sigma / a.omega_theory : nan, "");
   row("damping rate (fit)", f ? f->gamma : nan, f ? f->gamma_sigma : nan, "1/s");

@@ -240,6 +240,10 @@ double RunAnalysis::rel_error() const {
   return omega_theory > 0.0 ? (omega() - omega_theory) / omega_theory : kNaN;
 }
 
+double RunAnalysis::sound_speed_shift() const {
+  return omega_theory > 0.0 ? omega_theory_compressible / omega_theory - 1.0 : kNaN;
+}
+
 double RunAnalysis::rel_error_inviscid() const {
   return omega_inviscid > 0.0 ? (omega() - omega_inviscid) / omega_inviscid : kNaN;
 }

@@ -108,6 +108,8 @@ struct RunAnalysis {
   double rel_error() const;  // (omega - omega_theory) / omega_theory, signed; NaN without
   // (omega - omega_inviscid) / omega_inviscid: the error the discretisation leaves.
   double rel_error_inviscid() const;
+  // omega_theory_compressible / omega_theory - 1: the weak compressibility's shift; NaN without.
+  double sound_speed_shift() const;
 };
 
 // The analysis of a table read from a run of case `c`. DiagnosticsFormatError for a missing

@@ -841,9 +841,7 @@ void md_frequency(std::string& md, const PaperValidation& v) {
       }
       const double shift =
           fit ? r->analysis->omega_inviscid / r->analysis->omega_theory - 1.0 : kNaN;
-      const double sound_shift =
-          r->analysis ? r->analysis->omega_theory_compressible / r->analysis->omega_theory - 1.0
-                      : kNaN;
+      const double sound_shift = r->analysis ? r->analysis->sound_speed_shift() : kNaN;
       md += fmt::format(
           "| {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
           r->spec.surface_tension, f ? num(f->omega, "{:.2f}") : "-",
