@@ -2,13 +2,6 @@
 
 #include <fmt/format.h>
 
-// GCC 12 at -march=native warns, falsely, that Eigen's AVX-512 matrix-vector kernel (inlined
-// into the least-squares solves here) reads an uninitialised register; the warning is placed
-// in the intrinsics header, so it is silenced for the headers included here only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <Eigen/Dense>
-#pragma GCC diagnostic pop
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -16,6 +9,7 @@
 
 #include "meniscus/analysis/damped_fit.hpp"
 #include "meniscus/analysis/theory.hpp"
+#include "meniscus/core/eigen.hpp"
 
 namespace meniscus {
 namespace {

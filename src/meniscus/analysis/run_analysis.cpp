@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -16,6 +15,7 @@
 #include "meniscus/analysis/inviscid_drop.hpp"
 #include "meniscus/analysis/theory.hpp"
 #include "meniscus/case/case_reader.hpp"
+#include "meniscus/core/eigen.hpp"
 #include "meniscus/io/atomic_file.hpp"
 #include "meniscus/io/csv_fields.hpp"
 

@@ -1,7 +1,6 @@
 #pragma once
 // Small fixed-size vectors and matrices: the dimension is a template parameter everywhere.
-#include <Eigen/Core>
-#include <Eigen/Geometry>  // cross product
+#include "meniscus/core/eigen.hpp"
 
 namespace meniscus {
 

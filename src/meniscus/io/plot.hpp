@@ -7,12 +7,12 @@
 // Points that cannot be drawn (non-finite, or not positive on a log axis) are skipped and break
 // the line there. An axis range left at NaN is taken from the data: whole decades on a log axis,
 // whole tick steps on a linear one.
-#include <Eigen/Core>
 #include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "meniscus/core/eigen.hpp"
 #include "meniscus/io/png_writer.hpp"  // RgbImage
 
 namespace meniscus {

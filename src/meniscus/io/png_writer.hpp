@@ -3,13 +3,13 @@
 // a colour bar in m/s, free-surface particles ringed in red, the time, a title and a scale bar.
 // The view is fixed by the caller so that the frames of a run line up as a movie. In 3D the
 // picture is a slice |z - slice_z| <= spacing/2 seen along z.
-#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "meniscus/core/eigen.hpp"
 #include "meniscus/core/particles.hpp"
 
 namespace meniscus {

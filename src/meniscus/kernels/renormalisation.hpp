@@ -3,8 +3,8 @@
 //   M_i = -sum_j V_j x_ij (x) grad_i W_ij
 // is the identity in a full kernel support and about half of it on a free surface; a gradient
 // sum_j V_j (f_j - f_i) grad W_ij multiplied by M_i^-T is exact for every linear field f.
-#include <Eigen/LU>
 
+#include "meniscus/core/eigen.hpp"
 #include "meniscus/core/vector.hpp"
 
 namespace meniscus {

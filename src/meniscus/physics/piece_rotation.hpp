@@ -11,11 +11,11 @@
 // Then sum_i w_i r_i x (s x r_i) = I s = -Q removes Q exactly, and sum_i w_i (s x r_i) = 0
 // adds nothing to the linear momentum. In 2D the vectors are lifted to 3D and only the z parts
 // are used.
-#include <Eigen/LU>
 #include <algorithm>
 #include <cstddef>
 #include <vector>
 
+#include "meniscus/core/eigen.hpp"
 #include "meniscus/core/vector.hpp"
 #include "meniscus/physics/connected_pieces.hpp"
 

@@ -1,11 +1,12 @@
 #include "meniscus/physics/surface_force.hpp"
 
 #include <algorithm>
-#include <Eigen/LU>
 #include <array>
 #include <cmath>
 #include <numeric>
 #include <vector>
+
+#include "meniscus/core/eigen.hpp"
 
 namespace meniscus {
 

@@ -5,8 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include <Eigen/Geometry>
-
+#include "meniscus/core/eigen.hpp"
 #include "meniscus/core/fibonacci_sphere.hpp"
 #include "meniscus/core/particles.hpp"
 #include "meniscus/kernels/cubic_spline.hpp"

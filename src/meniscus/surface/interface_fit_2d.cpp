@@ -1,8 +1,9 @@
 #include "meniscus/surface/interface_fit_2d.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+
+#include "meniscus/core/eigen.hpp"
 
 namespace meniscus {
 

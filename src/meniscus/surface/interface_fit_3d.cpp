@@ -1,9 +1,9 @@
 #include "meniscus/surface/interface_fit_3d.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+
+#include "meniscus/core/eigen.hpp"
 
 namespace meniscus {
 namespace {

@@ -1,9 +1,9 @@
 // Ball layouts for the 3D detection and curvature tests (paper Figs 7-8).
-#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
+#include "meniscus/core/eigen.hpp"
 #include "meniscus/core/fibonacci_sphere.hpp"
 #include "meniscus/surface/sample_layouts.hpp"
 

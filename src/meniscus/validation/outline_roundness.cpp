@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "meniscus/core/eigen.hpp"
 #include "meniscus/core/fibonacci_sphere.hpp"
 #include "meniscus/core/vector.hpp"
 
