@@ -9,12 +9,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 #include "meniscus/analysis/damped_fit.hpp"
 #include "meniscus/analysis/theory.hpp"
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/setup/fill.hpp"
+#include "meniscus/sim/relax.hpp"
 #include "meniscus/sim/simulation.hpp"
 #include "meniscus/validation/flying_particles.hpp"
 #include "test_support.hpp"
@@ -58,10 +60,13 @@ struct ModeTwo {
   long steps = 0, detections = 0;  // of the run
 };
 
-// Runs to `end` and fits the mode-2 signal.
+// Starts as `meniscus run` does (the fill, then the case's relaxation, if any), runs to `end`
+// and fits the mode-2 signal.
 template <int Dim>
 ModeTwo measure_mode_two(const Case& c, double end) {
-  Simulation<Dim> sim(c, fill_bodies<Dim>(c));
+  ParticleStore<Dim> start = fill_bodies<Dim>(c);
+  relax_bodies<Dim>(c, start);
+  Simulation<Dim> sim(c, std::move(start));
   std::vector<double> t, s;
   double volume0 = 0.0;
   while (sim.time() < end * (1.0 - 1e-12)) {
