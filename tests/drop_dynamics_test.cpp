@@ -51,9 +51,10 @@ TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
 
 TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
   // The paper's coarsest 2D drop as cases/oscillating_drop_2d.toml runs it (810 particles,
-  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured -0.34 % with the case
-  // file's gas at seven eighths of the Laplace pressure (+1.21 % at three quarters, +1.15 %
-  // with no gas); 9 s in ctest on this 2-core machine.
+  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured +0.52 % with the case
+  // file's relaxed start (-0.34 % from the packing itself; +1.21 % from it with a gas at three
+  // quarters of the Laplace pressure instead of seven eighths, +1.15 % with no gas); 7 s in
+  // ctest on this 2-core machine.
   const auto m = testing::measure_case_file_mode_two<2>("oscillating_drop_2d.toml", 0.0135);
   EXPECT_NEAR(m.rel_error, 0.0, 0.03);
 }
@@ -61,8 +62,9 @@ TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
 TEST(DropDynamics, DetectionOncePerStepKeepsTheFrequencyOfDetectionPerEvaluation2d) {
   // The 798-particle drop's period both ways: [surface] detection = "per_step" (its case
   // file's) runs half the coverage tests and must not move omega by more than 0.1 % (measured
-  // 482.46 rad/s both ways with the case file's eighth of the Laplace pressure inside; 489.96
-  // both ways at a quarter; 489.70 against 489.65 with no gas).
+  // 486.67 rad/s both ways with the case file's relaxed start; 482.46 both ways from the
+  // packing itself; 489.96 both ways at a quarter of the Laplace pressure inside; 489.70
+  // against 489.65 with no gas).
   Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
                           "oscillating_drop_2d.toml");
   c.surface.detection = "per_step";
