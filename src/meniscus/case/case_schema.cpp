@@ -444,9 +444,9 @@ std::vector<KeySpec> build_schema() {
        .default_value = std::int64_t{0},
        .lower = at_least(0),
        .upper = at_most(1.0e7),
-       .description = "relaxed fill: at most this many damped steps to bring curved bodies to "
-                      "rest in their equal-volume circle / sphere before the run (relax.hpp); "
-                      "0: none",
+       .description = "relaxed or packed fill: at most this many damped steps to bring curved "
+                      "bodies to rest in their equal-volume circle / sphere before the run "
+                      "(relax.hpp); 0: none",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.steps = as_integer(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.steps; }});
   add({.path = "relax.damping",

@@ -14,6 +14,9 @@
 // the packing (body_fitted.hpp), keeping its masses and, for the continuity density, its
 // relaxed densities. Rectangles and boxes are not relaxed (with surface tension they are not an
 // equilibrium shape to relax in).
+// fill = "packed" bodies relax the same way when `relax.steps` asks for it (the 2D drop case
+// files, which never reach the tolerance, so that all their steps run: docs/validation.md, "A
+// relaxed start for the 2D drops").
 #include <cstddef>
 
 #include "meniscus/case/case.hpp"
@@ -30,7 +33,8 @@ struct RelaxReport {
   double min_density = 0.0, max_density = 0.0;  // kg/m^3 after relaxation
 };
 
-// Relaxes the particles of every body with fill = "relaxed" and an ellipsoidal shape, in place.
+// Relaxes the particles of every body with fill = "relaxed" or "packed" and an ellipsoidal
+// shape, in place.
 // `store` is what fill_bodies made of `c`. No-op without surface tension.
 template <int Dim>
 RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store);
