@@ -12,6 +12,7 @@
 
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/setup/fill.hpp"
+#include "meniscus/sim/diagnostics.hpp"
 
 namespace meniscus {
 namespace {
@@ -23,18 +24,12 @@ Case drop_case_file(long steps) {
   return c;
 }
 
-// moment_xx / moment_yy about the centroid: a_x^2 / a_y^2 for a uniform ellipse.
-double moment_ratio(const ParticleStore<2>& p) {
-  Vec<2> mean = Vec<2>::Zero();
-  for (std::size_t i = 0; i < p.owned; ++i) mean += p.position[i];
-  mean /= static_cast<double>(p.owned);
-  double xx = 0.0, yy = 0.0;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const Vec<2> r = p.position[i] - mean;
-    xx += r.x() * r.x();
-    yy += r.y() * r.y();
-  }
-  return xx / yy;
+// moment_xx / moment_yy about the centroid (as diagnostics.csv has them): a_x^2 / a_y^2 for a
+// uniform ellipse.
+double moment_ratio(const ParticleStore<2>& p, const Case& c) {
+  DiagnosticsCalculator<2> diagnostics;
+  const Vec<2> m = diagnostics.compute(p, c.fluid.density, c.fluid.sound_speed).moment;
+  return m.x() / m.y();
 }
 
 TEST(Relaxation, RelaxesThePackedEllipseInItsCircleAndStretchesItBack) {
@@ -64,8 +59,8 @@ TEST(Relaxation, RelaxesThePackedEllipseInItsCircleAndStretchesItBack) {
   // packing within its discreteness (measured 0.9922 of it at 810 particles), and the relaxed
   // drop keeps the packing's (measured 1.0005 of it; the circle would be 1 / 1.21 of it).
   const double ellipse = std::pow(c.bodies[0].semi_axes[0] / c.bodies[0].semi_axes[1], 2);
-  EXPECT_NEAR(moment_ratio(packed) / ellipse, 1.0, 1e-2);
-  EXPECT_NEAR(moment_ratio(relaxed) / moment_ratio(packed), 1.0, 1e-3);
+  EXPECT_NEAR(moment_ratio(packed, c) / ellipse, 1.0, 1e-2);
+  EXPECT_NEAR(moment_ratio(relaxed, c) / moment_ratio(packed, c), 1.0, 1e-3);
   // The continuity density keeps the relaxed densities, which differ from the uniform start.
   const auto [lo, hi] =
       std::minmax_element(relaxed.density.begin(), relaxed.density.begin() + relaxed.owned);
