@@ -76,6 +76,8 @@ void expect_frequency_group(const std::vector<PaperRunSpec>& plan, const std::st
     // Few frames: one output interval is the whole run.
     EXPECT_GE(s.output_every, s.end_time) << s.name;
     EXPECT_GT(s.particle_steps(), 0.0);
+    // The relaxation before the run is in the cost: the 2D drops relax, the 3D drop does not.
+    EXPECT_DOUBLE_EQ(s.relaxation_steps, static_cast<double>(base.relax.steps)) << s.name;
     // The overrides resolve to exactly the planned end time.
     EXPECT_DOUBLE_EQ(read_case_file(s.case_file, s.overrides).time.end, s.end_time);
   }

@@ -34,6 +34,7 @@ double moment_ratio(const ParticleStore<2>& p, const Case& c) {
 
 TEST(Relaxation, RelaxesThePackedEllipseInItsCircleAndStretchesItBack) {
   const Case c = drop_case_file(200);
+  EXPECT_TRUE(relaxes_body(c, 0));
   const ParticleStore<2> packed = fill_bodies<2>(c);
   ParticleStore<2> relaxed = packed;
   const RelaxReport r = relax_bodies<2>(c, relaxed);
@@ -75,6 +76,7 @@ TEST(Relaxation, LeavesTheFillAloneWithoutStepsTensionOrACurvedNonLatticeBody) {
     if (variant == 0) c.relax.steps = 0;
     if (variant == 1) c.fluid.surface_tension = 0.0;
     if (variant == 2) c.bodies[0].fill = "lattice";
+    EXPECT_FALSE(relaxes_body(c, 0)) << "variant " << variant;
     const ParticleStore<2> filled = fill_bodies<2>(c);
     ParticleStore<2> after = filled;
     EXPECT_FALSE(relax_bodies<2>(c, after).ran) << "variant " << variant;
@@ -83,6 +85,11 @@ TEST(Relaxation, LeavesTheFillAloneWithoutStepsTensionOrACurvedNonLatticeBody) {
       ASSERT_EQ(after.density[i], filled.density[i]) << "variant " << variant;
     }
   }
+  // A square is no equilibrium shape to relax in, whatever its fill.
+  Case square = drop_case_file(200);
+  square.bodies[0].shape = "rectangle";
+  square.bodies[0].size = {8e-3, 8e-3};
+  EXPECT_FALSE(relaxes_body(square, 0));
 }
 
 }  // namespace

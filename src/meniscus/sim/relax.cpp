@@ -9,19 +9,27 @@
 
 namespace meniscus {
 
+bool relaxes_body(const Case& c, std::size_t b) {
+  if (!(c.fluid.surface_tension > 0.0) || c.surface.model == "none" || c.relax.steps == 0) {
+    return false;
+  }
+  const BodySpec& body = c.bodies.at(b);
+  const double dx = c.discretization.spacing;
+  const ShapeKind kind = c.dimension == 2 ? Shape<2>::from_body(body, dx).kind()
+                                          : Shape<3>::from_body(body, dx).kind();
+  return body.fill != "lattice" && kind == ShapeKind::kEllipsoid;
+}
+
 template <int Dim>
 RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
   RelaxReport report;
-  if (!(c.fluid.surface_tension > 0.0) || c.surface.model == "none" || c.relax.steps == 0) {
-    return report;
-  }
   const double dx = c.discretization.spacing;
   // Which bodies relax, and the stretch from their sphere onto their shape.
   std::vector<char> relaxes(c.bodies.size(), 0);
   std::vector<Vec<Dim>> center(c.bodies.size()), stretch(c.bodies.size());
   for (std::size_t b = 0; b < c.bodies.size(); ++b) {
+    if (!relaxes_body(c, b)) continue;
     const Shape<Dim> shape = Shape<Dim>::from_body(c.bodies[b], dx);
-    if (c.bodies[b].fill == "lattice" || shape.kind() != ShapeKind::kEllipsoid) continue;
     relaxes[b] = 1;
     center[b] = shape.center();
     const Vec<Dim> semi = shape.half_extent();

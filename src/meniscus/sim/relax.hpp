@@ -33,6 +33,10 @@ struct RelaxReport {
   double min_density = 0.0, max_density = 0.0;  // kg/m^3 after relaxation
 };
 
+// Whether relax_bodies relaxes body b of `c`: surface tension on, relax.steps > 0, and a
+// circle, ellipse, sphere or ellipsoid not filled as a lattice.
+bool relaxes_body(const Case& c, std::size_t b);
+
 // Relaxes the particles of every body with fill = "relaxed" or "packed" and an ellipsoidal
 // shape, in place.
 // `store` is what fill_bodies made of `c`. No-op without surface tension.

@@ -21,6 +21,7 @@
 #include "meniscus/io/checkpoint_series.hpp"
 #include "meniscus/io/plot.hpp"
 #include "meniscus/setup/fill.hpp"
+#include "meniscus/sim/relax.hpp"
 #include "meniscus/validation/snapshot_strip.hpp"
 
 namespace meniscus {
@@ -272,6 +273,9 @@ void fill_cost(PaperRunSpec& s) {
   s.output_every = c.output.every;
   s.estimated_particles = estimate_particle_count(c);
   s.time_step = time_step_limits(c).dt();
+  bool relaxes = false;
+  for (std::size_t b = 0; b < c.bodies.size(); ++b) relaxes = relaxes || relaxes_body(c, b);
+  s.relaxation_steps = relaxes ? static_cast<double>(c.relax.steps) : 0.0;
 }
 
 std::string strip_time_text(double t) { return fmt::format("t = {:.2f} ms", 1e3 * t); }
@@ -1123,6 +1127,7 @@ J run_json(const PaperRunResult& r) {
   j["rayleigh_period"] = jnum(s.rayleigh_period);
   j["estimated_particles"] = s.estimated_particles;
   j["estimated_steps"] = s.estimated_steps();
+  j["relaxation_steps"] = s.relaxation_steps;
   j["estimated_particle_steps"] = s.particle_steps();
   j["estimated_seconds"] = s.estimated_seconds();
   j["dir"] = r.dir.generic_string();
@@ -1214,7 +1219,9 @@ const std::vector<std::string>& paper_validation_groups() {
 double PaperRunSpec::estimated_steps() const {
   return time_step > 0.0 ? std::ceil(end_time / time_step) : 0.0;
 }
-double PaperRunSpec::particle_steps() const { return estimated_particles * estimated_steps(); }
+double PaperRunSpec::particle_steps() const {
+  return estimated_particles * (estimated_steps() + relaxation_steps);
+}
 double PaperRunSpec::estimated_seconds() const {
   return particle_steps() /
          (dimension == 3 ? kParticleStepsPerSecond3d : kParticleStepsPerSecond2d);
@@ -1294,14 +1301,14 @@ double estimated_wall_seconds(const std::vector<PaperRunSpec>& plan, int jobs) {
 
 std::string paper_plan_text(const std::vector<PaperRunSpec>& plan, int jobs) {
   std::string out =
-      fmt::format("{:<34} {:<32} {:>3} {:>9} {:>9} {:>8} {:>10} {:>9}\n", "run", "case", "dim",
-                  "particles", "end (ms)", "steps", "part.-steps", "est. (s)");
+      fmt::format("{:<34} {:<32} {:>3} {:>9} {:>9} {:>8} {:>6} {:>10} {:>9}\n", "run", "case",
+                  "dim", "particles", "end (ms)", "steps", "relax", "part.-steps", "est. (s)");
   double total = 0.0, seconds = 0.0;
   for (const PaperRunSpec& s : plan) {
-    out += fmt::format("{:<34} {:<32} {:>3} {:>9.0f} {:>9.2f} {:>8.0f} {:>10.3g} {:>9.0f}\n",
-                       s.name, s.case_file.filename().string(), s.dimension, s.estimated_particles,
-                       1e3 * s.end_time, s.estimated_steps(), s.particle_steps(),
-                       s.estimated_seconds());
+    out += fmt::format(
+        "{:<34} {:<32} {:>3} {:>9.0f} {:>9.2f} {:>8.0f} {:>6.0f} {:>10.3g} {:>9.0f}\n", s.name,
+        s.case_file.filename().string(), s.dimension, s.estimated_particles, 1e3 * s.end_time,
+        s.estimated_steps(), s.relaxation_steps, s.particle_steps(), s.estimated_seconds());
     total += s.particle_steps();
     seconds += s.estimated_seconds();
   }
