@@ -9,13 +9,14 @@
 
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/case/case_schema.hpp"
+#include "shipped_cases.hpp"
 
 namespace meniscus {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kCasesDir = fs::path(MENISCUS_SOURCE_DIR) / "cases";
+const fs::path kCasesDir = testing::shipped_cases_dir();
 
 std::vector<fs::path> case_files() {
   std::vector<fs::path> files;

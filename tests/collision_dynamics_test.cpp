@@ -15,10 +15,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 
 #include "drop_dynamics_support.hpp"
+#include "shipped_cases.hpp"
 
 namespace meniscus {
 namespace {
@@ -26,7 +26,7 @@ namespace {
 class Collision2d : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Collision2d, CaseFileAtCoarserSpacingStaysOneBodyToItsEnd) {
-  Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" / GetParam());
+  Case c = testing::read_shipped_case(GetParam());
   ASSERT_EQ(c.time.end, 0.07);
   ASSERT_EQ(c.bodies.size(), 2u);
   // dx sqrt 2, the drops moved apart along y so that their surfaces are still 3 dx apart; the

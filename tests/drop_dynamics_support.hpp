@@ -19,6 +19,7 @@
 #include "meniscus/sim/relax.hpp"
 #include "meniscus/sim/simulation.hpp"
 #include "meniscus/validation/flying_particles.hpp"
+#include "shipped_cases.hpp"
 #include "test_support.hpp"
 
 namespace meniscus::testing {
@@ -91,11 +92,10 @@ ModeTwo measure_mode_two(const Case& c, double end) {
   return m;
 }
 
-// The same for a case file of cases/ as it stands (MENISCUS_SOURCE_DIR).
+// The same for a case file of cases/ as it stands.
 template <int Dim>
 ModeTwo measure_case_file_mode_two(const char* file, double end) {
-  return measure_mode_two<Dim>(
-      read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" / file), end);
+  return measure_mode_two<Dim>(read_shipped_case(file), end);
 }
 
 // Mean pressure of the particles within half the radius, averaged over the last half of the

@@ -19,6 +19,7 @@ namespace {
 
 using testing::expect_laplace_pressure;
 using testing::measure_mode_two;
+using testing::read_shipped_case;
 using testing::surface_drop_case;
 
 TEST(DropDynamics, StaticDropHoldsTheLaplacePressure2d) {
@@ -65,8 +66,7 @@ TEST(DropDynamics, DetectionOncePerStepKeepsTheFrequencyOfDetectionPerEvaluation
   // 486.67 rad/s both ways with the case file's relaxed start; 482.46 both ways from the
   // packing itself; 489.96 both ways at a quarter of the Laplace pressure inside; 489.70
   // against 489.65 with no gas).
-  Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
-                          "oscillating_drop_2d.toml");
+  Case c = read_shipped_case("oscillating_drop_2d.toml");
   c.surface.detection = "per_step";
   const auto once = measure_mode_two<2>(c, 0.0135);
   c.surface.detection = "per_evaluation";
@@ -84,8 +84,7 @@ TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
   // about 100 s. With the case file's previous set (summation density with Shepard on the
   // surface, the paper's frame and coverage radius) the corners come apart: 24 m/s, kinetic
   // energy x4 by 4 ms.
-  Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
-                          "cube_drop_3d.toml");
+  Case c = read_shipped_case("cube_drop_3d.toml");
   c.discretization.spacing = 5.0e-4;
   c.bodies[0].size = {6.0e-3, 6.0e-3, 6.0e-3};
   const double end = 4.0e-3;

@@ -5,15 +5,14 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "drop_dynamics_support.hpp"
-#include "meniscus/case/case_reader.hpp"
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/simulation.hpp"
+#include "shipped_cases.hpp"
 
 namespace meniscus {
 namespace {
@@ -69,8 +68,8 @@ TEST(EnergyBudget, NoSurfaceWorkWithoutSurfaceTension) {
 // surface, Eq 7 acting on them), and the kinetic energy reaches 1.05e-4 J. With the case file's
 // r = 1.3 h: 6.8e-5 J of work against 7.8e-5 J released, kinetic energy 9.3e-5 J.
 TEST(EnergyBudget, SurfaceForceDoesNoMoreWorkThanTheMergerReleases3d) {
-  const Case c = read_case_file(
-      std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" / "collision_head_on_3d.toml",
+  const Case c = testing::read_shipped_case(
+      "collision_head_on_3d.toml",
       {"discretization.spacing=5.97e-4", "body[0].center=[0.0, -4.5955e-3, 0.0]",
        "body[1].center=[0.0, 4.5955e-3, 0.0]"});
   Simulation<3> sim(c, fill_bodies<3>(c));

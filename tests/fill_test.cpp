@@ -15,6 +15,7 @@
 
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/setup/shapes.hpp"
+#include "shipped_cases.hpp"
 
 namespace meniscus {
 namespace {
@@ -199,7 +200,7 @@ TEST(FillLattice, WrongDimensionIsRefused) {
 TEST(FillCaseFiles, HeaderCountsAreTheFilledCounts) {
   // Each case file states "# Particles: N (measured with fill_bodies)"; keep it true.
   const std::regex pattern(R"(# Particles: (\d+))");
-  for (const auto& entry : fs::directory_iterator(fs::path(MENISCUS_SOURCE_DIR) / "cases")) {
+  for (const auto& entry : fs::directory_iterator(testing::shipped_cases_dir())) {
     if (entry.path().extension() != ".toml") continue;
     SCOPED_TRACE(entry.path().string());
     std::ifstream in(entry.path());

@@ -24,6 +24,7 @@
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/io/atomic_file.hpp"
 #include "meniscus/sim/diagnostics.hpp"
+#include "shipped_cases.hpp"
 
 namespace meniscus {
 namespace {
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 using io_test::read_all;
 using io_test::TempDir;
 
-const fs::path kCases = fs::path(MENISCUS_SOURCE_DIR) / "cases";
+const fs::path kCases = testing::shipped_cases_dir();
 
 std::vector<const PaperRunSpec*> in_group(const std::vector<PaperRunSpec>& plan,
                                           const std::string& group) {

@@ -19,6 +19,7 @@
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/setup/shapes.hpp"
 #include "meniscus/sim/simulation.hpp"
+#include "shipped_cases.hpp"
 
 namespace meniscus {
 namespace {
@@ -34,7 +35,7 @@ std::size_t fill_count(const Case& c) {
 TEST(ParticleBudget, EstimateAgainstFillsOfShippedCases) {
   // fill_bodies itself. Packing sweeps only move particles, and relaxed boxes keep the lattice
   // (then solve masses): both left out to keep this quick, the counts are the same.
-  const fs::path cases = fs::path(MENISCUS_SOURCE_DIR) / "cases";
+  const fs::path cases = testing::shipped_cases_dir();
   for (const char* name : {"square_drop_2d", "oscillating_drop_2d", "oscillating_drop_2d_3224",
                            "collision_head_on_2d", "oscillating_drop_3d", "cube_drop_3d",
                            "collision_head_on_3d"}) {

@@ -8,18 +8,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
-#include "meniscus/case/case_reader.hpp"
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/diagnostics.hpp"
+#include "shipped_cases.hpp"
 
 namespace meniscus {
 namespace {
 
 Case drop_case_file(long steps) {
-  Case c = read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases" /
-                          "oscillating_drop_2d.toml");
+  Case c = testing::read_shipped_case("oscillating_drop_2d.toml");
   c.relax.steps = steps;
   return c;
 }

@@ -15,6 +15,7 @@
 #include "meniscus/analysis/theory.hpp"
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/io/atomic_file.hpp"
+#include "shipped_cases.hpp"
 
 namespace meniscus {
 namespace {
@@ -87,8 +88,7 @@ TEST(RunAnalysis, RecoversThePlantedValues) {
 // with the inviscid drop of that start: a signal planted at that drop's fitted omega scores zero
 // against it and the amplitude's own shift against Rayleigh. Started moving, it has no reference.
 TEST(RunAnalysis, ReleasedEllipseIsComparedWithTheInviscidDrop) {
-  Case c =
-      read_case_file(std::filesystem::path(MENISCUS_SOURCE_DIR) / "cases/oscillating_drop_2d.toml");
+  Case c = testing::read_shipped_case("oscillating_drop_2d.toml");
   ASSERT_EQ(c.bodies.size(), 1u);
   SyntheticRun s;
   s.gamma = 1.0;
