@@ -8,13 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <utility>
 #include <vector>
 
 #include "meniscus/analysis/damped_fit.hpp"
 #include "meniscus/analysis/theory.hpp"
-#include "meniscus/case/case_reader.hpp"
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/relax.hpp"
 #include "meniscus/sim/simulation.hpp"
