@@ -35,21 +35,20 @@ std::size_t fill_count(const Case& c) {
 TEST(ParticleBudget, EstimateAgainstFillsOfShippedCases) {
   // fill_bodies itself. Packing sweeps only move particles, and relaxed boxes keep the lattice
   // (then solve masses): both left out to keep this quick, the counts are the same.
-  const fs::path cases = testing::shipped_cases_dir();
   for (const char* name : {"square_drop_2d", "oscillating_drop_2d", "oscillating_drop_2d_3224",
                            "collision_head_on_2d", "oscillating_drop_3d", "cube_drop_3d",
                            "collision_head_on_3d"}) {
     SCOPED_TRACE(name);
-    const Case c = read_case_file(cases / (std::string(name) + ".toml"),
-                                  {"relax.packing_sweeps=0", "body[0].fill=lattice"});
-    const Case as_shipped = read_case_file(cases / (std::string(name) + ".toml"));
+    const std::string file = std::string(name) + ".toml";
+    const Case c =
+        testing::read_shipped_case(file, {"relax.packing_sweeps=0", "body[0].fill=lattice"});
+    const Case as_shipped = testing::read_shipped_case(file);
     // Layers (relaxed circles and spheres) count differently from the lattice: fill those as
     // shipped.
     const bool layered = as_shipped.bodies[0].fill == "relaxed" &&
                          as_shipped.bodies[0].shape != "rectangle" &&
                          as_shipped.bodies[0].shape != "box";
-    const double n = static_cast<double>(
-        fill_count(layered ? read_case_file(cases / (std::string(name) + ".toml")) : c));
+    const double n = static_cast<double>(fill_count(layered ? as_shipped : c));
     EXPECT_GE(estimate(c), n);
     EXPECT_LE(estimate(c), 1.1 * n);
   }
