@@ -1,4 +1,5 @@
-// Cell-linked list against a brute-force O(N^2) search, on random and lattice sets, 2D and 3D.
+// Cell-linked list against a brute-force O(N^2) search, on random and lattice sets, 2D and 3D,
+// built by cell scan and from a wider list.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,10 +34,10 @@ std::vector<Vec<Dim>> lattice_points(int per_side, double dx) {
   return x;
 }
 
+// The rows of `cells` hold exactly the j != i within `radius`.
 template <int Dim>
-void expect_matches_brute_force(const std::vector<Vec<Dim>>& x, std::size_t owned, double radius) {
-  CellList<Dim> cells;
-  cells.build(x, owned, radius);
+void expect_rows_match_brute_force(const CellList<Dim>& cells, const std::vector<Vec<Dim>>& x,
+                                   std::size_t owned, double radius) {
   ASSERT_EQ(cells.owned(), owned);
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < owned; ++i) {
@@ -51,6 +52,13 @@ void expect_matches_brute_force(const std::vector<Vec<Dim>>& x, std::size_t owne
     pairs += expected.size();
   }
   EXPECT_EQ(cells.total_pairs(), pairs);
+}
+
+template <int Dim>
+void expect_matches_brute_force(const std::vector<Vec<Dim>>& x, std::size_t owned, double radius) {
+  CellList<Dim> cells;
+  cells.build(x, owned, radius);
+  expect_rows_match_brute_force(cells, x, owned, radius);
   // cell_order is a permutation of all particles.
   std::vector<std::uint32_t> order = cells.cell_order();
   std::sort(order.begin(), order.end());
@@ -71,6 +79,38 @@ TEST(Neighbours, LatticeMatchesBruteForce2D) {
 TEST(Neighbours, LatticeMatchesBruteForce3D) {
   expect_matches_brute_force<3>(lattice_points<3>(12, 0.25), 1728, 0.5);
   expect_matches_brute_force<3>(lattice_points<3>(12, 0.25), 1728, 0.55);
+}
+TEST(Neighbours, PointsJustInsideTheRadiusAreFound) {
+  // Lattice points at 2 dx, 3 dx and sqrt(5) dx, a hair inside the radius: at the edge of the
+  // scanned cells.
+  for (const double radius : {0.5 * (1 + 1e-13), 0.75 * (1 + 1e-13), 0.5590169943749475}) {
+    expect_matches_brute_force<2>(lattice_points<2>(30, 0.25), 900, radius);
+    expect_matches_brute_force<3>(lattice_points<3>(12, 0.25), 1728, radius);
+  }
+}
+TEST(Neighbours, RowsWithinAWiderListMatchBruteForce) {
+  auto x = random_points<3>(3000, 1.0, 5);
+  CellList<3> wide, within;
+  wide.build(x, 2500, 0.14);
+  within.build_within(wide, x, 0.12);
+  expect_rows_match_brute_force(within, x, 2500, 0.12);
+  EXPECT_DOUBLE_EQ(within.radius(), 0.12);
+  EXPECT_TRUE(within.cell_order().empty());
+  // Each row keeps the wider row's order: it is a subsequence of it.
+  for (std::size_t i = 0; i < 2500; ++i) {
+    const auto outer = wide.neighbours(i);
+    std::size_t k = 0;
+    for (const std::uint32_t j : within.neighbours(i)) {
+      while (k < outer.size() && outer[k] != j) ++k;
+      ASSERT_LT(k, outer.size()) << "particle " << i;
+    }
+  }
+  auto y = random_points<2>(2000, 1.0, 6);
+  CellList<2> wide2, within2;
+  wide2.build(y, y.size(), 0.05);
+  within2.build_within(wide2, y, 0.05);  // the same radius: the same rows
+  expect_rows_match_brute_force(within2, y, y.size(), 0.05);
+  EXPECT_THROW(within2.build_within(wide2, y, 0.06), std::invalid_argument);
 }
 TEST(Neighbours, GhostsAreFoundButGetNoRow) {
   auto x = random_points<3>(2000, 1.0, 3);

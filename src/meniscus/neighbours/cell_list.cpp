@@ -99,17 +99,12 @@ void CellList<Dim>::for_each_candidate_range(std::size_t i, Visit&& visit) const
 }
 
 template <int Dim>
-void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, double radius) {
-  if (!(radius > 0.0)) throw std::invalid_argument("neighbour search: radius must be > 0");
-  if (positions.size() >= std::size_t{0xffffffffu}) {
-    throw std::length_error("neighbour search: more than 2^32 particles");
-  }
-  bin(positions, radius);
+template <class Room, class Row>
+void CellList<Dim>::fill_rows(std::size_t owned, Room&& room, Row&& row) {
   row_begin_.resize(owned);
   row_count_.resize(owned);
   const auto max_threads = static_cast<std::size_t>(omp_get_max_threads());
   if (thread_rows_.size() < max_threads) thread_rows_.resize(max_threads);
-  const double r2 = radius_ * radius_;
   std::size_t total = 0;
 #pragma omp parallel reduction(+ : total)
   {
@@ -121,24 +116,11 @@ void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, doubl
     std::vector<std::uint32_t>& rows = thread_rows_[t];
     std::size_t used = 0;
     for (std::size_t i = lo; i < hi; ++i) {
-      std::size_t candidates = 0;
-      for_each_candidate_range(i, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
-      if (used + candidates > rows.size())
-        rows.resize(std::max(2 * rows.size(), used + candidates));
-      const V xi = positions[i];
-      std::uint32_t* out = rows.data();
-      const std::size_t start = used;
-      // Every candidate is written and kept only when it is a neighbour: no branch to mispredict
-      // on the distance test, which passes for a small fraction of the candidates.
-      for_each_candidate_range(i, [&](std::uint32_t b, std::uint32_t e) {
-        for (std::uint32_t k = b; k < e; ++k) {
-          const std::uint32_t j = sorted_[k];
-          out[used] = j;
-          used +=
-              static_cast<std::size_t>(((sorted_position_[k] - xi).squaredNorm() < r2) & (j != i));
-        }
-      });
-      row_count_[i] = static_cast<std::uint32_t>(used - start);
+      const std::size_t most = room(i);
+      if (used + most > rows.size()) rows.resize(std::max(2 * rows.size(), used + most));
+      const std::size_t count = row(i, rows.data() + used);
+      row_count_[i] = static_cast<std::uint32_t>(count);
+      used += count;
     }
     // Headroom for the next builds (compression adds pairs).
     if (rows.size() < used + used / 8) rows.resize(used + used / 4);
@@ -151,6 +133,67 @@ void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, doubl
     total += used;
   }
   total_pairs_ = total;
+}
+
+template <int Dim>
+void CellList<Dim>::build(std::span<const V> positions, std::size_t owned, double radius) {
+  if (!(radius > 0.0)) throw std::invalid_argument("neighbour search: radius must be > 0");
+  if (positions.size() >= std::size_t{0xffffffffu}) {
+    throw std::length_error("neighbour search: more than 2^32 particles");
+  }
+  bin(positions, radius);
+  const double r2 = radius_ * radius_;
+  fill_rows(
+      owned,
+      [&](std::size_t i) {
+        std::size_t candidates = 0;
+        for_each_candidate_range(i, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+        return candidates;
+      },
+      [&](std::size_t i, std::uint32_t* out) {
+        const V xi = positions[i];
+        std::size_t used = 0;
+        // Every candidate is written and kept only when it is a neighbour: no branch to
+        // mispredict on the distance test, which passes for a small fraction of the candidates.
+        for_each_candidate_range(i, [&](std::uint32_t b, std::uint32_t e) {
+          for (std::uint32_t k = b; k < e; ++k) {
+            const std::uint32_t j = sorted_[k];
+            out[used] = j;
+            used += static_cast<std::size_t>(((sorted_position_[k] - xi).squaredNorm() < r2) &
+                                             (j != i));
+          }
+        });
+        return used;
+      });
+}
+
+template <int Dim>
+void CellList<Dim>::build_within(const CellList& wider, std::span<const V> positions,
+                                 double radius) {
+  if (!(radius > 0.0)) throw std::invalid_argument("neighbour search: radius must be > 0");
+  if (radius > wider.radius_) {
+    throw std::invalid_argument(fmt::format(
+        "neighbour search: rows of radius {:.6g} cannot be taken from rows of radius {:.6g}",
+        radius, wider.radius_));
+  }
+  radius_ = radius;
+  cell_size_ = 0.0;
+  cell_of_.clear();
+  cell_start_.clear();
+  sorted_.clear();
+  sorted_position_.clear();
+  const double r2 = radius * radius;
+  fill_rows(
+      wider.owned(), [&](std::size_t i) { return std::size_t{wider.row_count_[i]}; },
+      [&](std::size_t i, std::uint32_t* out) {
+        const V xi = positions[i];
+        std::size_t used = 0;
+        for (const std::uint32_t j : wider.neighbours(i)) {
+          out[used] = j;
+          used += static_cast<std::size_t>((positions[j] - xi).squaredNorm() < r2);
+        }
+        return used;
+      });
 }
 
 template <int Dim>

@@ -30,6 +30,10 @@ class CellList {
   // Bins `positions` and builds the neighbour rows of the first `owned` of them: every j != i
   // with |x_i - x_j| < radius.
   void build(std::span<const V> positions, std::size_t owned, double radius);
+  // The same rows for a radius no larger than `wider`'s, taken from its rows rather than from a
+  // cell scan: a wider list's row holds every candidate already, at about a fifth of the cost of
+  // scanning 3^Dim cells. Rows keep `wider`'s order. No binning is kept (cell_order() is empty).
+  void build_within(const CellList& wider, std::span<const V> positions, double radius);
 
   double radius() const { return radius_; }
   std::size_t owned() const { return row_begin_.size(); }
@@ -47,12 +51,17 @@ class CellList {
   }
 
   // Particle indices sorted by cell (scan order); a permutation for memory-locality reordering.
+  // Empty after build_within.
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
 
   std::size_t bytes() const;
 
  private:
   void bin(std::span<const V> positions, double radius);
+  // Fills the rows of [0, owned) thread by thread: row(i, out) writes particle i's row at `out`
+  // (room for at most room(i) entries) and returns its length.
+  template <class Room, class Row>
+  void fill_rows(std::size_t owned, Room&& room, Row&& row);
   // Calls visit(begin, end) for each range of sorted_ that holds candidates of particle i.
   template <class Visit>
   void for_each_candidate_range(std::size_t i, Visit&& visit) const;

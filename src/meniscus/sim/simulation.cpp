@@ -142,8 +142,14 @@ class StageClock {
 
 template <int Dim>
 void Simulation<Dim>::build_lists() {
-  cells_.build(store_.position, store_.owned, list_radius());
-  if (wide_detection_) detection_cells_.build(store_.position, store_.owned, detection_list_radius());
+  if (wide_detection_) {
+    // The kernel rows are the detection rows cut to the kernel's reach: cheaper than a second
+    // cell scan (3D head-on collision to 0.4 ms: the lists stage 3.37 -> 2.56 s).
+    detection_cells_.build(store_.position, store_.owned, detection_list_radius());
+    cells_.build_within(detection_cells_, store_.position, list_radius());
+  } else {
+    cells_.build(store_.position, store_.owned, list_radius());
+  }
   // The pieces follow the lists; they are relabelled by the next evaluation that needs them,
   // once, however many times the lists were built in between (reordering, shifting).
   pieces_stale_ = true;
