@@ -73,8 +73,12 @@ struct Basis<MlsBasis::kParaboloid> {
 struct PointWeight {
   double w, gx, gy, hxx, hxy, hyy;
 };
+// Local coordinates are of the order of h, so a plain root needs no hypot against overflow
+// (hypot was 4 % of a 3D drop's run).
+double planar_distance(const Vec<3>& pt) { return std::sqrt(pt.x() * pt.x() + pt.y() * pt.y()); }
+
 PointWeight point_weight(const Vec<3>& pt) {
-  const double r = std::hypot(pt.x(), pt.y());
+  const double r = planar_distance(pt);
   const double q = 2.0 * r;
   const Weight w = weight(q);
   PointWeight pw{w.w, 0.0, 0.0, 4.0 * w.d2w, 0.0, 4.0 * w.d2w};
@@ -103,7 +107,7 @@ MlsFit fit(std::span<const Vec<3>> points, MlsDerivatives kind, double min_rcond
   Mm a0 = Mm::Zero();
   V b0 = V::Zero();
   for (const Vec<3>& pt : points) {
-    const double w = weight(2.0 * std::hypot(pt.x(), pt.y())).w;
+    const double w = weight(2.0 * planar_distance(pt)).w;
     if (w <= 0.0) continue;
     const V p = Bs::at(pt.x(), pt.y());
     a0.template selfadjointView<Eigen::Lower>().rankUpdate(p, w);
