@@ -64,11 +64,30 @@ void hold_samples(const CoverageCertificate& cert, std::span<const SphereCap> ca
   const double* x = cert.x.data();
   const double* y = cert.y.data();
   const double* z = cert.z.data();
-  for (const SphereCap& c : caps) {
+  // kBlock samples at a time with the caps inside: the block's margins and directions stay in
+  // registers over all the caps instead of going through memory once per cap (the loop was 15 %
+  // of the 3D drop's detection).
+  constexpr std::size_t kBlock = 32;
+  std::size_t k0 = 0;
+  for (; k0 + kBlock <= m; k0 += kBlock) {
+    std::array<double, kBlock> margin;
+    std::copy_n(best + k0, kBlock, margin.begin());
+    for (const SphereCap& c : caps) {
+      const double threshold = hold_threshold(c, cd, sd, min_cos_a);
+      if (threshold > 1.0) continue;
+      const double ux = c.axis.x(), uy = c.axis.y(), uz = c.axis.z();
+      for (std::size_t b = 0; b < kBlock; ++b) {
+        const std::size_t k = k0 + b;
+        margin[b] = std::max(margin[b], x[k] * ux + y[k] * uy + z[k] * uz - threshold);
+      }
+    }
+    std::copy_n(margin.begin(), kBlock, best + k0);
+  }
+  for (const SphereCap& c : caps) {  // the last samples, fewer than a block
     const double threshold = hold_threshold(c, cd, sd, min_cos_a);
     if (threshold > 1.0) continue;
     const double ux = c.axis.x(), uy = c.axis.y(), uz = c.axis.z();
-    for (std::size_t k = 0; k < m; ++k) {
+    for (std::size_t k = k0; k < m; ++k) {
       best[k] = std::max(best[k], x[k] * ux + y[k] * uy + z[k] * uz - threshold);
     }
   }
