@@ -30,9 +30,10 @@ class CellList {
   // Bins `positions` and builds the neighbour rows of the first `owned` of them: every j != i
   // with |x_i - x_j| < radius.
   void build(std::span<const V> positions, std::size_t owned, double radius);
-  // The same rows for a radius no larger than `wider`'s, taken from its rows rather than from a
-  // cell scan: a wider list's row holds every candidate already, at about a fifth of the cost of
-  // scanning 3^Dim cells. Rows keep `wider`'s order. No binning is kept (cell_order() is empty).
+  // The same rows for a radius no larger than `wider`'s, taken from its rows (built on these
+  // `positions`) rather than from a cell scan: a wider row holds every candidate already, and
+  // is a few times shorter than the 3^Dim cells (the 3D head-on collision's lists stage 3.37 ->
+  // 2.56 s). Rows keep `wider`'s order. No binning is kept (cell_order() is empty).
   void build_within(const CellList& wider, std::span<const V> positions, double radius);
 
   double radius() const { return radius_; }
