@@ -350,6 +350,17 @@ Case Reader::build(const toml::table& root) const {
          "\"corrected\" needs discretization.density_diffusion > 0 (got 0: no diffusion to "
          "correct)");
   }
+  // The gas pressure acts through the surface force (Eq 7's normal stress), which the run only
+  // applies with a surface tension and a surface model: without them it would be dropped
+  // silently.
+  if (c.surface.ambient_pressure != 0.0 &&
+      (c.surface.model == "none" || !(c.fluid.surface_tension > 0.0))) {
+    fail("surface.ambient_pressure",
+         fmt::format(
+             "needs the surface force, which is off here ({}): the gas pressure acts "
+             "through it",
+             c.surface.model == "none" ? "surface.model = \"none\"" : "fluid.surface_tension = 0"));
+  }
   // The guard box: both corners or neither, the lower below the upper on every axis.
   if (c.domain.has_box()) {
     for (int d = 0; d < c.dimension; ++d) {

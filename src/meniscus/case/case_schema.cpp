@@ -333,7 +333,9 @@ std::vector<KeySpec> build_schema() {
        .description = "Pa, pressure of a surrounding gas on the free surface: Eq 7's normal "
                       "stress becomes sigma kappa + ambient_pressure, and a relaxed fill's "
                       "initial_pressure = laplace starts at the Laplace pressure plus it (0: the "
-                      "paper's). It cannot change an incompressible drop's motion; in this "
+                      "paper's; needs fluid.surface_tension > 0 and the zhang2010 model, "
+                      "whose force carries it). It cannot change an incompressible drop's "
+                      "motion; in this "
                       "scheme the absolute pressure stiffens the particle arrangement, so it "
                       "does (docs/validation.md)",
        .set = [](Case& c, std::size_t,
