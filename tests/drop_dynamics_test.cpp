@@ -80,8 +80,9 @@ TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
   // cases/cube_drop_3d.toml at twice its spacing (12^3 = 1728 particles, side 6 mm), 4 ms:
   // more than the linear n = 4 period (3.4 ms at this size; the large first swing is slower,
   // its kinetic energy peaking at 0.6 ms and again near 2.9 ms). Measured on this
-  // machine: largest speed 2.0 m/s, last / first third kinetic-energy peak 0.49, no particle off,
-  // about 100 s. With the case file's previous set (summation density with Shepard on the
+  // machine: largest speed 1.89 m/s, last / first third kinetic-energy peak 0.58 (0.49 before
+  // the 3D fit's face tests kept the axes' symmetry), volume drift 0.06 %, no particle off,
+  // about 50 s. With the case file's previous set (summation density with Shepard on the
   // surface, the paper's frame and coverage radius) the corners come apart: 24 m/s, kinetic
   // energy x4 by 4 ms.
   Case c = read_shipped_case("cube_drop_3d.toml");
@@ -112,6 +113,31 @@ TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
   // peak stays well below the first.
   EXPECT_LT(late_peak, 0.7 * early_peak);
   EXPECT_LT(volume_drift, 0.01);
+}
+
+TEST(DropDynamics, ReducedCubeKeepsTheSymmetryOfItsAxes) {
+  // The cube's lattice is the same under any swap of the axes, so its second moments and
+  // extents must stay equal along x, y and z but for round-off. Where a surface neighbour's
+  // normal is exactly perpendicular (a face against the next face of an edge), the 3D fit's
+  // face tests once went either way by round-off: 4e-5 apart after 20 steps, and the full cube
+  // 4 % out of round at 1.5 ms. Measured now: 3e-15.
+  Case c = read_shipped_case("cube_drop_3d.toml");
+  c.discretization.spacing = 5.0e-4;
+  c.bodies[0].size = {6.0e-3, 6.0e-3, 6.0e-3};
+  Simulation<3> sim(c, fill_bodies<3>(c));
+  double worst_moment = 0.0, worst_extent = 0.0;
+  for (int step = 0; step < 20; ++step) {
+    sim.step(c.time.end);
+    const auto d = sim.diagnostics();
+    worst_moment =
+        std::max(worst_moment, (d.moment.maxCoeff() - d.moment.minCoeff()) / d.moment.maxCoeff());
+    worst_extent =
+        std::max(worst_extent, (d.extent.maxCoeff() - d.extent.minCoeff()) / d.extent.maxCoeff());
+  }
+  std::printf("reduced cube, 20 steps: moments %.3g and extents %.3g apart\n", worst_moment,
+              worst_extent);
+  EXPECT_LT(worst_moment, 1e-11);
+  EXPECT_LT(worst_extent, 1e-11);
 }
 
 }  // namespace

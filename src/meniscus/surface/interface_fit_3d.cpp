@@ -77,6 +77,16 @@ struct PointWeight {
 // (hypot was 4 % of a 3D drop's run).
 double planar_distance(const Vec<3>& pt) { return std::sqrt(pt.x() * pt.x() + pt.y() * pt.y()); }
 
+// The face tests compare coverage directions. Their bounds stay clear of 90 degrees, where a
+// cube's faces meet exactly on the lattice it starts from: there the dot product is zero but
+// for round-off, which differs between particles that mirror each other, and a bound at 0 made
+// the cube lose the symmetry of its axes in its first step (tests/drop_dynamics_test.cpp).
+// Bounds a hair off 0 (+-1e-9, the perpendicular face in the fit and out of the plane, or out
+// of both) keep the symmetry too, but let the cube come apart at 0.72 ms; these bounds carry it
+// to its end. The far side of a thin sheet faces the other way.
+constexpr double kSameFaceCosine = 0.5;  // the plane's neighbours: within 60 degrees
+constexpr double kFarSideCosine = -0.5;  // left out of the fit: more than 120 degrees from z'
+
 PointWeight point_weight(const Vec<3>& pt) {
   const double r = planar_distance(pt);
   const double q = 2.0 * r;
@@ -316,7 +326,7 @@ InterfaceFit fit_interface_3d(std::size_t i, std::span<const Vec<3>> positions,
     s.local[m++] = xi;
     for (const std::uint32_t j : neighbours) {
       if (surface[j] && (positions[j] - xi).squaredNorm() < support2 &&
-          detection_normal[j].dot(detection_normal[i]) > 0.0) {
+          detection_normal[j].dot(detection_normal[i]) > kSameFaceCosine) {
         s.local[m++] = positions[j];
       }
     }
@@ -342,7 +352,7 @@ InterfaceFit fit_interface_3d(std::size_t i, std::span<const Vec<3>> positions,
       const Vec<3> dx = positions[j] - xi;
       const double d = dx.norm();
       if (d >= reach) continue;
-      if (detection_normal[j].dot(ez) < 0.0) continue;  // the far side of a sheet
+      if (detection_normal[j].dot(ez) < kFarSideCosine) continue;  // the far side of a sheet
       s.local[n] = frame.axes * dx;
       s.distance[n++] = d;
     }

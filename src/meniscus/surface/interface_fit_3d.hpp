@@ -139,8 +139,8 @@ struct InterfaceFitScratch {
 
 // Reconstruction on surface particle i: frame, fit (with fallbacks), normal and curvature.
 // `surface` flags and `detection_normal` (coverage directions) are read for all particles; a
-// surface neighbour is used only if its coverage direction is zero or has a positive component
-// along z' (the far side of a thin sheet is not part of this interface).
+// surface neighbour is used only if its coverage direction is zero or within 120 degrees of z'
+// (the far side of a thin sheet, which faces the other way, is not part of this interface).
 InterfaceFit fit_interface_3d(std::size_t i, std::span<const Vec<3>> positions,
                               std::span<const std::uint8_t> surface,
                               std::span<const Vec<3>> detection_normal,
