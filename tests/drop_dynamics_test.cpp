@@ -119,8 +119,9 @@ TEST(DropDynamics, ReducedCubeKeepsTheSymmetryOfItsAxes) {
   // The cube's lattice is the same under any swap of the axes, so its second moments and
   // extents must stay equal along x, y and z but for round-off. Where a surface neighbour's
   // normal is exactly perpendicular (a face against the next face of an edge), the 3D fit's
-  // face tests once went either way by round-off: 4e-5 apart after 20 steps, and the full cube
-  // 4 % out of round at 1.5 ms. Measured now: 3e-15.
+  // face tests once went either way by round-off: 4.4e-5 apart after 20 steps. Measured now:
+  // 7e-15 (the full cube keeps its moments 1e-15 apart through 0.9 ms, until round-off grown
+  // in its corner jets takes over: docs/validation.md, twenty-second stop).
   Case c = read_shipped_case("cube_drop_3d.toml");
   c.discretization.spacing = 5.0e-4;
   c.bodies[0].size = {6.0e-3, 6.0e-3, 6.0e-3};
