@@ -382,6 +382,18 @@ TEST(CaseErrors, AmbientPressureNeedsTheSurfaceForce) {
   EXPECT_EQ(c.ambient_pressure(), 100.0);
 }
 
+TEST(CaseErrors, PatchCapNeedsTheMeasuredPatch) {
+  const std::string capped = "[surface]\npatch_spacing_max = 1.15\n";
+  expect_error(minimal_case() + capped, "surface.patch_spacing_max",
+               {"needs surface.delta = \"patch\" (got \"spacing\")"});
+  expect_error(minimal_case(), "surface.patch_spacing_max", {"(got 0.5)"},
+               {"surface.delta=patch", "surface.patch_spacing_max=0.5"});
+  expect_error(minimal_case(), "surface.patch_spacing_max", {"(got 2.5)"},
+               {"surface.delta=patch", "surface.patch_spacing_max=2.5"});
+  const Case c = read_case_text(minimal_case() + capped, "cap.toml", {"surface.delta=patch"});
+  EXPECT_EQ(c.surface.patch_spacing_max, 1.15);
+}
+
 TEST(CaseErrors, DimensionNotTwoOrThree) {
   expect_error(replace(minimal_case(), "dimension = 2", "dimension = 4"), "dimension",
                {"must be 2 or 3 (got 4)"});

@@ -56,7 +56,10 @@ struct SurfaceCaseParams {
   double interface_offset = 0.0;  // d / dx of the curvature offset (surface_force.hpp)
   double ambient_pressure = 0.0;  // Pa, of a surrounding gas on the surface (surface_force.hpp)
   double ambient_curvature = 0.0;  // 1/m: adds sigma times it to ambient_pressure
-  std::string delta = "spacing";  // spacing (1/dx, Eq 7) | kernel (surface_force.hpp)
+  std::string delta = "spacing";   // spacing (1/dx, Eq 7) | kernel | patch (surface_force.hpp)
+  // / h: cap on the measured patch's spacing (delta = patch); 2, the measurement's own range,
+  // is kMeasuredSpacingMax of surface_force.hpp: no cap.
+  double patch_spacing_max = 2.0;
   std::string force_spread = "surface";  // surface (Eq 7 on the surface layer) | kernel
   double force_onset = 0.0;  // exposure over which Eq 7 ramps in (0: at once; surface_force.hpp)
   std::int64_t smoothing = 0;          // passes of curvature / normal smoothing along the surface

@@ -361,6 +361,13 @@ Case Reader::build(const toml::table& root) const {
              "through it",
              c.surface.model == "none" ? "surface.model = \"none\"" : "fluid.surface_tension = 0"));
   }
+  // The cap bounds the measured patch; the other deltas have none to bound.
+  if (c.surface.patch_spacing_max != SurfaceCaseParams{}.patch_spacing_max &&
+      c.surface.delta != "patch") {
+    fail("surface.patch_spacing_max",
+         fmt::format("caps the measured patch and needs surface.delta = \"patch\" (got \"{}\")",
+                     c.surface.delta));
+  }
   // The guard box: both corners or neither, the lower below the upper on every axis.
   if (c.domain.has_box()) {
     for (int d = 0; d < c.dimension; ++d) {

@@ -382,6 +382,20 @@ std::vector<KeySpec> build_schema() {
                       "particles around it; surface_force.hpp)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.delta = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.delta; }});
+  add({.path = "surface.patch_spacing_max",
+       .type = T::kFloat,
+       .presence = P::kDefault,
+       .default_value = SurfaceCaseParams{}.patch_spacing_max,
+       .lower = above(0.5),
+       .upper = at_most(2),
+       .description = "with delta = patch, the largest spacing s / h a surface particle's "
+                      "measured patch s^(dim-1) may take: where few surface particles share its "
+                      "face (corners, edges, jets) the count reads sparse and the patch large, "
+                      "and the cap keeps Eq 7 near the paper's dx^(dim-1) there (2: the "
+                      "measurement's own range, no cap; surface_force.hpp)",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.surface.patch_spacing_max = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.patch_spacing_max; }});
   add({.path = "surface.force_onset",
        .type = T::kFloat,
        .presence = P::kDefault,

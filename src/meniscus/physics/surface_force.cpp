@@ -105,7 +105,7 @@ namespace {
 template <int Dim>
 class SpacingFromSurfaceDensity {
  public:
-  static constexpr double kLow = 0.5, kHigh = 2.0;
+  static constexpr double kLow = 0.5, kHigh = kMeasuredSpacingMax;
   static constexpr int kSamples = 600;
 
   SpacingFromSurfaceDensity() {
@@ -146,8 +146,9 @@ class SpacingFromSurfaceDensity {
 template <int Dim>
 class MeasuredPatch {
  public:
-  MeasuredPatch(double smoothing_length, double onset)
+  MeasuredPatch(double smoothing_length, double onset, double largest_spacing = kMeasuredSpacingMax)
       : onset_(onset),
+        largest_spacing_(largest_spacing),
         h_(smoothing_length),
         kernel_(smoothing_length),
         support2_(kernel_.support_radius() * kernel_.support_radius()),
@@ -168,11 +169,13 @@ class MeasuredPatch {
         density += onset_weight(store.exposure[j], onset_) * kernel_.value(std::sqrt(r2));
       }
     }
-    return wi * std::pow(calibration.spacing(density * h_power_) * h_, Dim - 1);
+    const double spacing = std::min(calibration.spacing(density * h_power_), largest_spacing_);
+    return wi * std::pow(spacing * h_, Dim - 1);
   }
 
  private:
   double onset_;
+  double largest_spacing_;  // / h
   double h_;
   CubicSpline<Dim - 1> kernel_;
   double support2_, w0_, h_power_;
@@ -183,8 +186,9 @@ class MeasuredPatch {
 template <int Dim>
 void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                                           double smoothing_length, double surface_tension,
-                                          double onset, double ambient_pressure) {
-  const MeasuredPatch<Dim> patch_of(smoothing_length, onset);
+                                          double onset, double ambient_pressure,
+                                          double largest_spacing) {
+  const MeasuredPatch<Dim> patch_of(smoothing_length, onset, largest_spacing);
   const std::size_t owned = store.owned;
   const double ambient_curvature = ambient_pressure / surface_tension;
 #pragma omp parallel for schedule(static)
@@ -284,9 +288,9 @@ template void surface_tension_force_kernel_delta<2>(ParticleStore<2>&, const Cel
 template void surface_tension_force_kernel_delta<3>(ParticleStore<3>&, const CellList<3>&,
                                                     const CubicSpline<3>&, double, double, double);
 template void surface_tension_force_measured_patch<2>(ParticleStore<2>&, const CellList<2>&, double,
-                                                      double, double, double);
+                                                      double, double, double, double);
 template void surface_tension_force_measured_patch<3>(ParticleStore<3>&, const CellList<3>&, double,
-                                                      double, double, double);
+                                                      double, double, double, double);
 template void offset_curvature_to_interface<2>(ParticleStore<2>&, double);
 template void offset_curvature_to_interface<3>(ParticleStore<3>&, double);
 template void spread_surface_force<2>(ParticleStore<2>&, const CellList<2>&,

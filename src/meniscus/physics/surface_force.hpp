@@ -79,10 +79,16 @@ void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellLis
 // With a force onset, each particle counts in the density by its weight w_j, and carries
 // w_i s_i^(dim-1): a particle coming up into the surface takes its share of the area as its
 // weight grows, and its neighbours give it up as continuously.
+// `largest_spacing` (/ h; [surface] patch_spacing_max) caps s_i: where few surface particles
+// share i's face (a cube's corners and edges, the jets that fill its faces) the density reads
+// low and the patch large, and the capped patch keeps Eq 7 near the paper's there. The default
+// is the end of the calibration table: no cap beyond it.
+inline constexpr double kMeasuredSpacingMax = 2.0;  // / h
 template <int Dim>
 void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
                                           double smoothing_length, double surface_tension,
-                                          double onset = 0.0, double ambient_pressure = 0.0);
+                                          double onset = 0.0, double ambient_pressure = 0.0,
+                                          double largest_spacing = kMeasuredSpacingMax);
 
 // The interface area sum_i s_i^(dim-1) over the surface particles, with the patch of
 // surface_tension_force_measured_patch (m^2 in 3D, m in 2D). Needs the normals of the last

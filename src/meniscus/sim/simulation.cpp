@@ -98,6 +98,7 @@ void Simulation<Dim>::init(const Case& c) {
     delta_ = c.surface.delta == "kernel"  ? SurfaceDelta::kKernel
              : c.surface.delta == "patch" ? SurfaceDelta::kPatch
                                           : SurfaceDelta::kSpacing;
+    patch_spacing_max_ = c.surface.patch_spacing_max;
     interface_offset_ = c.surface.interface_offset * c.discretization.spacing;
     ambient_pressure_ = c.ambient_pressure();
     correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction != "none";
@@ -217,7 +218,8 @@ void Simulation<Dim>::evaluate(bool detect) {
         break;
       case SurfaceDelta::kPatch:
         surface_tension_force_measured_patch(store_, cells_, kernel_.smoothing_length(),
-                                             surface_tension_, force_onset_, ambient_pressure_);
+                                             surface_tension_, force_onset_, ambient_pressure_,
+                                             patch_spacing_max_);
         break;
       case SurfaceDelta::kSpacing:
         surface_tension_force(store_, surface_tension_, params_.spacing, force_onset_,
