@@ -144,70 +144,6 @@ TEST(SurfaceForce, ClosedSphereSumsToEightPiR) {
   }
 }
 
-TEST(SurfaceForce, MeasuredPatchKeepsTheClosedSumWhereTheSurfaceSpreads) {
-  // A ring of surface particles spaced s along a circle of radius R = 16 h, curvature and
-  // normals exact: with delta = "patch" the inward forces sum to 2 pi sigma whatever s is; the
-  // paper's patch dx would give 2 pi dx / s on a surface that has stretched.
-  const double h = 2.5e-4, radius = 16 * h, sigma = 2.5;
-  std::printf("ring of R = 16 h: sum of inward force / sigma with the measured patch\n");
-  for (const double spacing : {1.0, 1.2, 1.4, 1.7}) {
-    const auto n = static_cast<int>(std::round(2 * std::numbers::pi * radius / (spacing * h)));
-    ParticleStore<2> ring;
-    for (int k = 0; k < n; ++k) {
-      const double a = 2 * std::numbers::pi * k / n;
-      const Vec<2> e(std::cos(a), std::sin(a));
-      ring.add(radius * e, Vec<2>::Zero(), 1.0, 1000.0, 0);
-      ring.surface.back() = 1;
-      ring.normal.back() = e;
-      ring.curvature.back() = 1.0 / radius;
-      ring.volume.back() = h * h;
-    }
-    CellList<2> cells;
-    cells.build(ring.position, ring.owned, 2.0 * h * 1.04);
-    surface_tension_force_measured_patch(ring, cells, h, sigma);
-    double total = 0.0;
-    for (std::size_t i = 0; i < ring.owned; ++i) {
-      total += -ring.volume[i] * ring.body_force[i].dot(ring.normal[i]) / sigma;
-    }
-    std::printf("  spacing %.1f h (%d particles): %.4f (2 pi = %.4f)\n", spacing, n, total,
-                2 * std::numbers::pi);
-    EXPECT_NEAR(total, 2 * std::numbers::pi, 0.01 * 2 * std::numbers::pi) << spacing;
-  }
-}
-
-TEST(SurfaceForce, CappedPatchHoldsTheSpreadParticlesToTheCap) {
-  // The ring of the test above with [surface] patch_spacing_max = 1.15: where the particles are
-  // closer than the cap each keeps its measured patch (the sum stays 2 pi); where they spread
-  // to s > 1.15 h each carries 1.15 h, so the sum is 2 pi 1.15 / s.
-  const double h = 2.5e-4, radius = 16 * h, sigma = 2.5, cap = 1.15;
-  for (const double spacing : {1.0, 1.1, 1.4, 1.7}) {
-    const auto n = static_cast<int>(std::round(2 * std::numbers::pi * radius / (spacing * h)));
-    const double actual = 2 * std::numbers::pi * radius / (n * h);  // s / h of the ring built
-    ParticleStore<2> ring;
-    for (int k = 0; k < n; ++k) {
-      const double a = 2 * std::numbers::pi * k / n;
-      const Vec<2> e(std::cos(a), std::sin(a));
-      ring.add(radius * e, Vec<2>::Zero(), 1.0, 1000.0, 0);
-      ring.surface.back() = 1;
-      ring.normal.back() = e;
-      ring.curvature.back() = 1.0 / radius;
-      ring.volume.back() = h * h;
-    }
-    CellList<2> cells;
-    cells.build(ring.position, ring.owned, 2.0 * h * 1.04);
-    surface_tension_force_measured_patch(ring, cells, h, sigma, 0.0, 0.0, cap);
-    double total = 0.0;
-    for (std::size_t i = 0; i < ring.owned; ++i) {
-      total += -ring.volume[i] * ring.body_force[i].dot(ring.normal[i]) / sigma;
-    }
-    const double expected = 2 * std::numbers::pi * std::min(1.0, cap / actual);
-    EXPECT_NEAR(total, expected, 0.01 * expected) << spacing;
-    if (actual > cap * 1.05) {  // the cap is what holds it: the uncapped sum is 2 pi
-      EXPECT_LT(total, 0.97 * 2 * std::numbers::pi) << spacing;
-    }
-  }
-}
-
 // A ring of `n` surface particles on a circle of radius R, exposure 1, exact curvature and
 // normals; with `extra`, one more surface particle of exposure `exposure` half a spacing inside
 // the ring between two of its particles, as one just uncovered under a parting outer layer.
@@ -230,6 +166,55 @@ ParticleStore<2> ring_with_newcomer(int n, double radius, double h, bool extra, 
     put((radius - 0.5 * h) * Vec<2>(std::cos(a), std::sin(a)), exposure);
   }
   return ring;
+}
+
+// The inward forces' sum over the ring, over sigma: 2 pi for a closed ring with Eq 7 exact.
+double inward_sum_over_sigma(const ParticleStore<2>& ring, double sigma) {
+  double total = 0.0;
+  for (std::size_t i = 0; i < ring.owned; ++i) {
+    total += -ring.volume[i] * ring.body_force[i].dot(ring.normal[i]) / sigma;
+  }
+  return total;
+}
+
+TEST(SurfaceForce, MeasuredPatchKeepsTheClosedSumWhereTheSurfaceSpreads) {
+  // A ring of surface particles spaced s along a circle of radius R = 16 h, curvature and
+  // normals exact: with delta = "patch" the inward forces sum to 2 pi sigma whatever s is; the
+  // paper's patch dx would give 2 pi dx / s on a surface that has stretched.
+  const double h = 2.5e-4, radius = 16 * h, sigma = 2.5;
+  std::printf("ring of R = 16 h: sum of inward force / sigma with the measured patch\n");
+  for (const double spacing : {1.0, 1.2, 1.4, 1.7}) {
+    const auto n = static_cast<int>(std::round(2 * std::numbers::pi * radius / (spacing * h)));
+    ParticleStore<2> ring = ring_with_newcomer(n, radius, h, false, 0.0);
+    CellList<2> cells;
+    cells.build(ring.position, ring.owned, 2.0 * h * 1.04);
+    surface_tension_force_measured_patch(ring, cells, h, sigma);
+    const double total = inward_sum_over_sigma(ring, sigma);
+    std::printf("  spacing %.1f h (%d particles): %.4f (2 pi = %.4f)\n", spacing, n, total,
+                2 * std::numbers::pi);
+    EXPECT_NEAR(total, 2 * std::numbers::pi, 0.01 * 2 * std::numbers::pi) << spacing;
+  }
+}
+
+TEST(SurfaceForce, CappedPatchHoldsTheSpreadParticlesToTheCap) {
+  // The ring of the test above with [surface] patch_spacing_max = 1.15: where the particles are
+  // closer than the cap each keeps its measured patch (the sum stays 2 pi); where they spread
+  // to s > 1.15 h each carries 1.15 h, so the sum is 2 pi 1.15 / s.
+  const double h = 2.5e-4, radius = 16 * h, sigma = 2.5, cap = 1.15;
+  for (const double spacing : {1.0, 1.1, 1.4, 1.7}) {
+    const auto n = static_cast<int>(std::round(2 * std::numbers::pi * radius / (spacing * h)));
+    const double actual = 2 * std::numbers::pi * radius / (n * h);  // s / h of the ring built
+    ParticleStore<2> ring = ring_with_newcomer(n, radius, h, false, 0.0);
+    CellList<2> cells;
+    cells.build(ring.position, ring.owned, 2.0 * h * 1.04);
+    surface_tension_force_measured_patch(ring, cells, h, sigma, 0.0, 0.0, cap);
+    const double total = inward_sum_over_sigma(ring, sigma);
+    const double expected = 2 * std::numbers::pi * std::min(1.0, cap / actual);
+    EXPECT_NEAR(total, expected, 0.01 * expected) << spacing;
+    if (actual > cap * 1.05) {  // the cap is what holds it: the uncapped sum is 2 pi
+      EXPECT_LT(total, 0.97 * 2 * std::numbers::pi) << spacing;
+    }
+  }
 }
 
 TEST(SurfaceForce, OnsetScalesEq7ByTheExposure) {
