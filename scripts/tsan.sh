@@ -47,5 +47,6 @@ run collision_off_center_2d cases/collision_off_center_2d.toml --set surface.rec
 run oscillating_drop_3d cases/oscillating_drop_3d.toml --set discretization.spacing=4.0e-4
 run collision_head_on_3d cases/collision_head_on_3d.toml --set discretization.spacing=6.0e-4
 run cube_drop_3d cases/cube_drop_3d.toml --set discretization.spacing=5.0e-4 \
-  --set surface.shepard=lagged --set surface.delta=kernel --set surface.reconstruction=high_order
+  --set surface.shepard=lagged --set surface.delta=kernel --set surface.patch_spacing_max=2 \
+  --set surface.reconstruction=high_order
 rm -rf "$out"
