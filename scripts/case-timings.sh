@@ -17,7 +17,8 @@ for case in cases/*.toml; do
   name=$(basename "$case" .toml)
   for t in 1 2; do
     "$exe" run "$case" --out "$out/${name}_t$t" --threads "$t" --quiet \
-      --set time.max_steps="$steps" --set 'output.formats=[]' --set output.every=1.0 >/dev/null
+      --set time.max_steps="$steps" --set 'output.formats=[]' --set output.every=1.0 \
+      --set relax.capillary_times=0 >/dev/null
   done
   python3 - "$out/${name}_t1/summary.json" "$out/${name}_t2/summary.json" "$case" <<'PY'
 import json, sys, tomllib

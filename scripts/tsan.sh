@@ -3,8 +3,9 @@
 # (preset tsan, build-tsan/; GCC's libgomp is not instrumented and gives false reports) and runs
 # short 2-thread runs with Archer loaded (it tells TSan about OpenMP's barriers and reductions):
 # the 2D and 3D drops and collisions of cases/ with surface tension, the 3D ones coarsened, with
-# options set so that every parallel loop runs (both densities, the three reconstructions,
-# the kernel delta, the adaptive step, relaxation, artificial stress, the angular correction).
+# options set so that every parallel loop runs (both methods, and so both densities, the three
+# reconstructions, the kernel delta, the adaptive step, a short relaxation, artificial stress,
+# the angular correction).
 # Exit 1 on the first race.
 #   bash scripts/tsan.sh [STEPS]      (default 60 steps per run: past the reordering at step 50)
 set -euo pipefail
@@ -25,7 +26,7 @@ run() {
   shift 2
   local start=$SECONDS
   if ! "$exe" run "$case" --out "$out/$name" --threads 2 --quiet --set time.max_steps="$steps" \
-      --set 'output.formats=[]' "$@" >"$out/$name.log" 2>&1; then
+      --set 'output.formats=[]' --set relax.capillary_times=0.01 "$@" >"$out/$name.log" 2>&1; then
     cat "$out/$name.log"
     echo "tsan.sh: $name FAILED (log kept in $out/$name.log)" >&2
     exit 1
@@ -40,12 +41,12 @@ run() {
 }
 
 run oscillating_drop_2d cases/oscillating_drop_2d.toml
-run square_drop_2d cases/square_drop_2d.toml
+run square_drop_2d cases/square_drop_2d.toml --set method=zhang2010
 run collision_off_center_2d cases/collision_off_center_2d.toml --set surface.reconstruction=high_order \
-  --set time.step_control=adaptive --set relax.steps=20
+  --set time.step_control=adaptive
 run oscillating_drop_3d cases/oscillating_drop_3d.toml --set discretization.spacing=4.0e-4
 run collision_head_on_3d cases/collision_head_on_3d.toml --set discretization.spacing=6.0e-4
 run cube_drop_3d cases/cube_drop_3d.toml --set discretization.spacing=5.0e-4 \
-  --set surface.delta=kernel --set surface.patch_spacing_max=2 \
+  --set surface.delta=kernel \
   --set surface.reconstruction=high_order
 rm -rf "$out"

@@ -169,7 +169,18 @@ TEST(CaseDefaults, FilledInWhenAbsent) {
   ASSERT_EQ(c.bodies.size(), 1u);
   EXPECT_EQ(c.bodies[0].velocity, (std::vector<double>{0.0, 0.0}));
   EXPECT_EQ(c.bodies[0].angular_velocity, (std::vector<double>{0.0}));
-  EXPECT_EQ(c.bodies[0].fill, "relaxed");
+  EXPECT_EQ(c.bodies[0].fill, "packed");
+  // The method's choices are Meniscus's (case.hpp), the same as a default-built Case.
+  EXPECT_EQ(c.method, "meniscus");
+  EXPECT_EQ(c.discretization.density, "continuity");
+  EXPECT_EQ(c.discretization.density_diffusion, 0.1);
+  EXPECT_EQ(c.surface.detection_radius, 1.3);
+  EXPECT_EQ(c.surface.delta, "patch");
+  EXPECT_EQ(c.relax.capillary_times, 1.0);
+  const Case built;
+  EXPECT_EQ(c.discretization.density, built.discretization.density);
+  EXPECT_EQ(c.surface, built.surface);
+  EXPECT_EQ(c.relax, built.relax);
   EXPECT_TRUE(c.wants("vtu"));
   EXPECT_FALSE(c.wants("csv"));
 }
@@ -306,7 +317,8 @@ TEST(CaseErrors, RemovedSwitchIsAnUnknownKey) {
   expect_error(minimal_case() + "[surface]\nforce_onset = 0.1\n", "surface.force_onset",
                {"unknown key"});
   for (const char* line : {"shepard = \"lagged\"", "interface_offset = 0.5", "smoothing = 2",
-                           "force_spread = \"kernel\"", "ambient_pressure = 10.0"}) {
+                           "force_spread = \"kernel\"", "ambient_pressure = 10.0",
+                           "ambient_curvature = -218.75", "patch_spacing_max = 1.14"}) {
     const std::string text(line);
     expect_error(minimal_case() + "[surface]\n" + text + "\n",
                  "surface." + text.substr(0, text.find(' ')), {"unknown key"});
@@ -364,8 +376,14 @@ TEST(CaseErrors, OutOfRange) {
 }
 
 TEST(CaseErrors, DensityDiffusionNeedsTheContinuityDensity) {
-  expect_error(replace(minimal_case(), "[discretization]", "[discretization]\ndensity_diffusion = 0.1"),
+  expect_error(replace(minimal_case(), "[discretization]",
+                       "[discretization]\ndensity = \"summation\"\ndensity_diffusion = 0.1"),
                "discretization.density_diffusion", {"needs discretization.density", "summation"});
+  // Not given, the method's diffusion goes with the summation density a case chooses.
+  const Case summation = read_case_text(
+      replace(minimal_case(), "[discretization]", "[discretization]\ndensity = \"summation\""),
+      "s.toml");
+  EXPECT_EQ(summation.discretization.density_diffusion, 0.0);
   expect_error(replace(minimal_case(), "[discretization]",
                        "[discretization]\ndensity = \"continuity\"\ndensity_diffusion = 2"),
                "discretization.density_diffusion", {"must be in [0, 1] (got 2)"});
@@ -373,38 +391,13 @@ TEST(CaseErrors, DensityDiffusionNeedsTheContinuityDensity) {
 
 TEST(CaseErrors, CorrectedDensityDiffusionNeedsTheDiffusion) {
   expect_error(replace(minimal_case(), "[discretization]",
-                       "[discretization]\ndensity = \"continuity\"\n"
+                       "[discretization]\ndensity_diffusion = 0.0\n"
                        "density_diffusion_form = \"corrected\""),
                "discretization.density_diffusion_form",
                {"needs discretization.density_diffusion > 0"});
   expect_error(replace(minimal_case(), "[discretization]",
                        "[discretization]\ndensity_diffusion_form = \"antuono\""),
                "discretization.density_diffusion_form", {"laplacian", "corrected"});
-}
-
-TEST(CaseErrors, AmbientCurvatureNeedsTheSurfaceForce) {
-  const std::string gas = "[surface]\nambient_curvature = 200.0\n";
-  expect_error(minimal_case() + gas, "surface.ambient_curvature", {"fluid.surface_tension = 0"});
-  expect_error(
-      replace(minimal_case(), "density = 1000.0", "density = 1000.0\nsurface_tension = 0.5") + gas,
-      "surface.ambient_curvature", {"surface.model = \"none\""}, {"surface.model=none"});
-  // Through --set as well, and accepted once the force is on: the gas at sigma times it.
-  expect_error(minimal_case(), "surface.ambient_curvature", {"fluid.surface_tension = 0"},
-               {"surface.ambient_curvature=-50"});
-  const Case c = read_case_text(minimal_case() + gas, "gas.toml", {"fluid.surface_tension=0.5"});
-  EXPECT_EQ(c.ambient_pressure(), 100.0);
-}
-
-TEST(CaseErrors, PatchCapNeedsTheMeasuredPatch) {
-  const std::string capped = "[surface]\npatch_spacing_max = 1.15\n";
-  expect_error(minimal_case() + capped, "surface.patch_spacing_max",
-               {"needs surface.delta = \"patch\" (got \"spacing\")"});
-  expect_error(minimal_case(), "surface.patch_spacing_max", {"(got 0.5)"},
-               {"surface.delta=patch", "surface.patch_spacing_max=0.5"});
-  expect_error(minimal_case(), "surface.patch_spacing_max", {"(got 2.5)"},
-               {"surface.delta=patch", "surface.patch_spacing_max=2.5"});
-  const Case c = read_case_text(minimal_case() + capped, "cap.toml", {"surface.delta=patch"});
-  EXPECT_EQ(c.surface.patch_spacing_max, 1.15);
 }
 
 TEST(CaseErrors, DimensionNotTwoOrThree) {

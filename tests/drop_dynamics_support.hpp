@@ -1,8 +1,9 @@
 #pragma once
 // Drops with surface tension, run in-process for the physics tests: a case built in code with
-// the method choices of the benchmark case files (relaxed fill, continuity density, particle
-// shifting 0.01, momentum correction per piece), and the mode-2 frequency measured the way
-// `meniscus analyze` does (a damped cosine fitted to moment_xx - moment_yy).
+// physics and geometry only, so that it runs the program's method (case.hpp) as the case files
+// do, started as `meniscus run` starts it (the fill, then the relaxation), and the mode-2
+// frequency measured the way `meniscus analyze` does (a damped cosine fitted to
+// moment_xx - moment_yy).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,11 +29,13 @@ namespace meniscus::testing {
 // aspect ratio `aspect` with the same volume when aspect != 1.
 inline Case surface_drop_case(int dim, double radius, double dx, double aspect = 1.0,
                               double strain_rate = 0.0, double sigma = 2.5) {
-  Case c = water_case(dim, dx);
-  c.surface.model = "zhang2010";
-  c.fluid.surface_tension = sigma;
-  c.discretization.density = "continuity";
-  c.discretization.shifting = 0.01;
+  Case c;  // the program's method
+  c.source = "<test>";
+  c.name = "drop";
+  c.dimension = dim;
+  c.fluid = {1000.0, 1.0e-3, 20.0, sigma};
+  c.discretization.spacing = dx;
+  c.time.end = 1.0;
   BodySpec b;
   b.center.assign(dim, 0.0);
   b.velocity.assign(dim, 0.0);
@@ -50,6 +53,7 @@ inline Case surface_drop_case(int dim, double radius, double dx, double aspect =
     b.semi_axes = {a, o, o};
   }
   c.bodies = {b};
+  apply_method_preset(c);  // the method's choices for this dimension
   return c;
 }
 
@@ -106,7 +110,9 @@ ModeTwo measure_case_file_mode_two(const char* file, double end,
 template <int Dim>
 inline void expect_laplace_pressure(double radius, double dx, double end) {
   const Case c = surface_drop_case(Dim, radius, dx);
-  Simulation<Dim> sim(c, fill_bodies<Dim>(c));
+  ParticleStore<Dim> start = fill_bodies<Dim>(c);
+  relax_bodies<Dim>(c, start);
+  Simulation<Dim> sim(c, std::move(start));
   double sum = 0.0, max_speed = 0.0;
   long samples = 0;
   while (sim.time() < end * (1.0 - 1e-12)) {

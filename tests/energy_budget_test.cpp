@@ -228,11 +228,11 @@ TEST(EnergyBudget, ViscousWorkIsTheDecayOfAGaussianVortex3d) {
   expect_gaussian_vortex_decay<3>(3.0, 4.0, 0.075, 3e-6);
 }
 
-// An elliptic viscous drop with surface tension (aspect 1.5, mu = 0.05 Pa s, and the drop
-// tests' continuity density, shifting and momentum correction), 300 steps (0.94 ms) from rest
-// as it starts to round. The pair terms of Eq 3 and the continuity density exchange kinetic and
-// compression energy exactly, and shifting moves no velocity or density, so the scheme
-// conserves kinetic + compression - surface_work - viscous_work, to the integrator's error:
+// An elliptic viscous drop with surface tension (aspect 1.5, mu = 0.05 Pa s, the program's
+// method without its density diffusion, a term outside the exchange), 300 steps (0.94 ms) from
+// rest as it starts to round. The pair terms of Eq 3 and the continuity density exchange
+// kinetic and compression energy exactly, and shifting moves no velocity or density, so the
+// scheme conserves kinetic + compression - surface_work - viscous_work, to the integrator's error:
 // measured 2.1e-4 of the surface work (2.3e-5 at half the step, the same without shifting),
 // where W_v is 8.0 % of it. The full balance, total_energy - viscous_work, holds only as far as
 // the surface force's work is the fall of the measured surface energy: it is off by 28 % of the
@@ -241,7 +241,7 @@ TEST(EnergyBudget, ViscousWorkIsTheDecayOfAGaussianVortex3d) {
 TEST(EnergyBudget, ViscousDropWithSurfaceTensionKeepsItsMechanicalBudget2d) {
   Case c = surface_drop_case(2, 2e-3, 2.5e-4, 1.5);
   c.fluid.viscosity = 0.05;
-  c.discretization.viscous_gradient = "corrected";
+  c.discretization.density_diffusion = 0.0;
   Simulation<2> sim(c, fill_bodies<2>(c));
   const auto d0 = sim.diagnostics();
   for (int k = 0; k < 300; ++k) sim.step();

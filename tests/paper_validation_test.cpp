@@ -24,6 +24,7 @@
 #include "meniscus/case/case_reader.hpp"
 #include "meniscus/io/atomic_file.hpp"
 #include "meniscus/sim/diagnostics.hpp"
+#include "meniscus/sim/relax.hpp"
 #include "shipped_cases.hpp"
 
 namespace meniscus {
@@ -77,8 +78,11 @@ void expect_frequency_group(const std::vector<PaperRunSpec>& plan, const std::st
     // Few frames: one output interval is the whole run.
     EXPECT_GE(s.output_every, s.end_time) << s.name;
     EXPECT_GT(s.particle_steps(), 0.0);
-    // The relaxation before the run is in the cost: the 2D drops relax, the 3D drop does not.
-    EXPECT_DOUBLE_EQ(s.relaxation_steps, static_cast<double>(base.relax.steps)) << s.name;
+    // The relaxation before the run is in the cost: every drop relaxes, for a number of steps
+    // that follows its capillary time and so its sigma.
+    const Case run = read_case_file(s.case_file, s.overrides);
+    EXPECT_GT(s.relaxation_steps, 0.0) << s.name;
+    EXPECT_DOUBLE_EQ(s.relaxation_steps, static_cast<double>(relaxation_steps(run))) << s.name;
     // The overrides resolve to exactly the planned end time.
     EXPECT_DOUBLE_EQ(read_case_file(s.case_file, s.overrides).time.end, s.end_time);
   }
@@ -161,7 +165,9 @@ TEST(PaperPlan, FullLengthUndoesQuickModesCutAndNothingElse) {
     if (!s.shortened) {
       EXPECT_EQ(full.overrides, s.overrides) << s.name;  // a run that was not cut is left as is
     } else {
-      EXPECT_GT(full.estimated_seconds(), 2.9 * s.estimated_seconds()) << s.name;
+      // The run three times as long; the relaxation before it is the same.
+      EXPECT_GT(full.estimated_steps(), 2.9 * s.estimated_steps()) << s.name;
+      EXPECT_EQ(full.relaxation_steps, s.relaxation_steps) << s.name;
     }
   }
 }

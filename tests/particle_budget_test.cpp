@@ -235,7 +235,7 @@ TEST(ParticleBudget, RefusedAgainstTheMemoryGiven) {
   } catch (const CaseError& e) {
     EXPECT_EQ(e.key(), "discretization.spacing");
     const std::string reason = e.reason();
-    for (const char* part : {"1.26e+07 particles", "spacing 1e-06 m", "about 12.3 GiB", "GiB available",
+    for (const char* part : {"1.26e+07 particles", "spacing 1e-06 m", "about 14.3 GiB", "GiB available",
                              "larger spacing"}) {
       EXPECT_NE(reason.find(part), std::string::npos) << part << " in: " << reason;
     }
@@ -280,9 +280,9 @@ TEST(ParticleBudget, TinySpacingRefusedInstantlyByTheReader) {
   try {
     read_case_text(kCircleCase, "budget.toml", {"discretization.spacing=1e-300"});
   } catch (const CaseError& e) {
-    // pi/4 (4e297)^2 particles, 1050 B each.
+    // pi/4 (4e297)^2 particles, 1218 B each.
     EXPECT_NE(e.reason().find("about 1.26e+595 particles"), std::string::npos) << e.reason();
-    EXPECT_NE(e.reason().find("about 1.23e+589 GiB"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("about 1.43e+589 GiB"), std::string::npos) << e.reason();
   }
 }
 

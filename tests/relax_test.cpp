@@ -1,13 +1,15 @@
-// The relaxation before the run (relax.hpp, `[relax] steps`), as the 2D drop case files use it:
-// a packed ellipse is relaxed in its equal-area circle and stretched back onto the ellipse,
-// keeping its particles, masses and rest, and moving them by a fraction of a spacing; with no
-// steps, no surface tension or a lattice fill it leaves the fill alone.
+// The relaxation before the run (relax.hpp, `[relax] capillary_times`), as every drop has it:
+// a packed ellipse is relaxed in its equal-area circle for a given number of capillary times and
+// stretched back onto the ellipse, keeping its particles, masses and rest, and moving them by a
+// fraction of a spacing; with no time, no surface tension or a lattice fill it leaves the fill
+// alone.
 #include "meniscus/sim/relax.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/diagnostics.hpp"
@@ -16,9 +18,9 @@
 namespace meniscus {
 namespace {
 
-Case drop_case_file(long steps) {
+Case drop_case_file(double capillary_times) {
   Case c = testing::read_shipped_case("oscillating_drop_2d.toml");
-  c.relax.steps = steps;
+  c.relax.capillary_times = capillary_times;
   return c;
 }
 
@@ -31,18 +33,28 @@ double moment_ratio(const ParticleStore<2>& p, const Case& c) {
 }
 
 TEST(Relaxation, RelaxesThePackedEllipseInItsCircleAndStretchesItBack) {
-  const Case c = drop_case_file(200);
+  const Case c = drop_case_file(0.125);
   EXPECT_TRUE(relaxes_body(c, 0));
+  // An eighth of the capillary time sqrt(rho R^3 / sigma), R = sqrt(a b) the equal-area radius,
+  // at the acoustic step: 0.632 ms of 3.125 us, 203 steps.
+  const double acoustic_step = c.time.cfl * c.smoothing_length() / c.fluid.sound_speed;
+  const double radius = std::sqrt(c.bodies[0].semi_axes[0] * c.bodies[0].semi_axes[1]);
+  const double capillary_time =
+      std::sqrt(c.fluid.density * std::pow(radius, 3) / c.fluid.surface_tension);
+  const long steps = static_cast<long>(std::ceil(0.125 * capillary_time / acoustic_step));
+  EXPECT_EQ(steps, 203);
+  EXPECT_EQ(relaxation_steps(c), steps);
   const ParticleStore<2> packed = fill_bodies<2>(c);
   ParticleStore<2> relaxed = packed;
   const RelaxReport r = relax_bodies<2>(c, relaxed);
   ASSERT_TRUE(r.ran);
-  // The damped drop does not come to the tolerance's 1e-4 m/s (a persistent imbalance:
-  // docs/validation.md, "A relaxed start for the 2D drops"), so all the steps run.
-  EXPECT_EQ(r.steps, 200);
-  EXPECT_GT(r.final_max_speed, c.relax.tolerance);
-  const double acoustic_step = c.time.cfl * c.smoothing_length() / c.fluid.sound_speed;
-  EXPECT_NEAR(r.simulated_time / (200 * acoustic_step), 1.0, 1e-3);
+  // In an eighth of a capillary time the damped drop does not come down to the tolerance, a
+  // hundredth of the capillary speed sqrt(sigma / (rho R)) (7.9 mm/s), so all the steps run.
+  EXPECT_EQ(r.steps, steps);
+  EXPECT_NEAR(relaxation_speed_tolerance(c),
+              0.01 * std::sqrt(c.fluid.surface_tension / (c.fluid.density * radius)), 1e-15);
+  EXPECT_GT(r.final_max_speed, relaxation_speed_tolerance(c));
+  EXPECT_NEAR(r.simulated_time / (steps * acoustic_step), 1.0, 1e-3);
 
   ASSERT_EQ(relaxed.owned, packed.owned);
   const double dx = c.discretization.spacing;
@@ -56,10 +68,14 @@ TEST(Relaxation, RelaxesThePackedEllipseInItsCircleAndStretchesItBack) {
   EXPECT_LT(largest_move, 0.5 * dx);
   // Back on the ellipse: the second moments' ratio is the semi-axes' squared, 1.1^2, for the
   // packing within its discreteness (measured 0.9922 of it at 810 particles), and the relaxed
-  // drop keeps the packing's (measured 1.0005 of it; the circle would be 1 / 1.21 of it).
+  // drop is no further from it (measured 0.9967; the circle would be 1 / 1.21 of it).
   const double ellipse = std::pow(c.bodies[0].semi_axes[0] / c.bodies[0].semi_axes[1], 2);
-  EXPECT_NEAR(moment_ratio(packed, c) / ellipse, 1.0, 1e-2);
-  EXPECT_NEAR(moment_ratio(relaxed, c) / moment_ratio(packed, c), 1.0, 1e-3);
+  const double packed_off = std::abs(moment_ratio(packed, c) / ellipse - 1.0);
+  const double relaxed_off = std::abs(moment_ratio(relaxed, c) / ellipse - 1.0);
+  std::printf("moment ratio / the ellipse's: packed %.4f, relaxed %.4f\n",
+              moment_ratio(packed, c) / ellipse, moment_ratio(relaxed, c) / ellipse);
+  EXPECT_LT(packed_off, 1e-2);
+  EXPECT_LE(relaxed_off, packed_off);
   // The continuity density keeps the relaxed densities, which differ from the uniform start.
   const auto [lo, hi] =
       std::minmax_element(relaxed.density.begin(), relaxed.density.begin() + relaxed.owned);
@@ -68,10 +84,10 @@ TEST(Relaxation, RelaxesThePackedEllipseInItsCircleAndStretchesItBack) {
   EXPECT_GT(*hi - *lo, 0.0);
 }
 
-TEST(Relaxation, LeavesTheFillAloneWithoutStepsTensionOrACurvedNonLatticeBody) {
+TEST(Relaxation, LeavesTheFillAloneWithoutTimeTensionOrACurvedNonLatticeBody) {
   for (int variant = 0; variant < 3; ++variant) {
-    Case c = drop_case_file(200);
-    if (variant == 0) c.relax.steps = 0;
+    Case c = drop_case_file(0.125);
+    if (variant == 0) c.relax.capillary_times = 0.0;
     if (variant == 1) c.fluid.surface_tension = 0.0;
     if (variant == 2) c.bodies[0].fill = "lattice";
     EXPECT_FALSE(relaxes_body(c, 0)) << "variant " << variant;
@@ -84,7 +100,7 @@ TEST(Relaxation, LeavesTheFillAloneWithoutStepsTensionOrACurvedNonLatticeBody) {
     }
   }
   // A square is no equilibrium shape to relax in, whatever its fill.
-  Case square = drop_case_file(200);
+  Case square = drop_case_file(0.125);
   square.bodies[0].shape = "rectangle";
   square.bodies[0].size = {8e-3, 8e-3};
   EXPECT_FALSE(relaxes_body(square, 0));

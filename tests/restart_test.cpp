@@ -258,7 +258,8 @@ TEST_F(Restart, ASecondRunIntoTheSameFolderIsRefusedWhileTheFirstWritesAndAllowe
 TEST_F(Restart, SecondSignalExitsAtOnceLeavingOnlyWholeFiles) {
   // Full-size 3D drop: a step takes long enough for the second signal to land inside it.
   const std::string c3 = shell_quote(std::string(MENISCUS_SOURCE_DIR) + "/cases/oscillating_drop_3d.toml") +
-                         " --threads 1 --set relax.packing_sweeps=5 --set output.every=1e-6 --set "
+                         " --threads 1 --set relax.packing_sweeps=5 --set relax.capillary_times=0 "
+                         "--set output.every=1e-6 --set "
                          "output.checkpoint_every=2e-6";
   const fs::path run = dir_ / "run";
   Child child("run " + c3 + " --out " + shell_quote(run.string()), dir_ / "log.txt");

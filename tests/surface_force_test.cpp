@@ -19,12 +19,15 @@
 namespace meniscus {
 namespace {
 
-// The drop of the dynamics tests with the paper's density and no shifting: these tests look at
-// the force itself, at the first evaluation.
+// The drop of the dynamics tests with the paper's method on the concentric layers of the
+// relaxed fill, net force removed per piece: these tests look at the force itself, at the first
+// evaluation, and set the delta they examine.
 Case drop_case(int dim, double radius, double sigma = 2.5) {
   Case c = testing::surface_drop_case(dim, radius, 2.5e-4, 1.0, 0.0, sigma);
-  c.discretization.density = "summation";
-  c.discretization.shifting = 0.0;
+  c.method = kPaperMethod;
+  apply_method_preset(c);
+  c.bodies[0].fill = "relaxed";
+  c.surface.momentum_correction = "per_piece";
   return c;
 }
 
@@ -64,63 +67,6 @@ TEST(SurfaceForce, PerParticleForceIsSigmaKappaDxInward2d) {
   std::printf("2D drop R = 16 dx: sum of inward force / sigma = %.4f (2 pi = %.4f)\n", total,
               2 * std::numbers::pi);
   EXPECT_NEAR(total, 2 * std::numbers::pi, 0.03 * 2 * std::numbers::pi);
-}
-
-TEST(SurfaceForce, AmbientPressureAddsToSigmaKappaInEveryDelta) {
-  // [surface] ambient_curvature = k_a, a gas at p_a = sigma k_a: the normal stress is
-  // sigma kappa + p_a on each surface particle, whichever delta function carries it.
-  // k_a = 1 / R doubles a round drop's push.
-  for (const char* delta : {"spacing", "patch", "kernel"}) {
-    SCOPED_TRACE(delta);
-    Case c = drop_case(2, 4.0e-3);
-    c.surface.delta = delta;
-    Simulation<2> plain(c, fill_bodies<2>(c));
-    c.surface.ambient_curvature = 1.0 / 4.0e-3;
-    const double ambient = c.ambient_pressure();
-    EXPECT_DOUBLE_EQ(ambient, 2.5 / 4.0e-3);
-    Simulation<2> pressed(c, fill_bodies<2>(c));
-    const auto& p = plain.particles();
-    const auto& q = pressed.particles();
-    ASSERT_EQ(p.owned, q.owned);
-    std::size_t surface = 0;
-    for (std::size_t i = 0; i < p.owned; ++i) {
-      if (!p.surface[i]) continue;
-      ++surface;
-      const double kappa = p.curvature[i];
-      // Same positions, so the same geometry; the force scales by (kappa + p_a / sigma) / kappa.
-      const Vec<2> expected = p.body_force[i] * ((kappa + ambient / 2.5) / kappa);
-      EXPECT_LE((q.body_force[i] * q.volume[i] / p.volume[i] - expected).norm(),
-                1e-9 * expected.norm());
-    }
-    EXPECT_GT(surface, 80u);
-  }
-}
-
-TEST(SurfaceForce, AmbientCurvatureIsAGasPressureThatFollowsSigma) {
-  // [surface] ambient_curvature = k_a: the gas pressure sigma k_a, so one case file keeps the
-  // same fraction of its Laplace pressure at every sigma of a sweep: the relaxed fill starts at
-  // the Laplace pressure plus the gas's.
-  const double k_a = -0.5 / 4.0e-3;  // half of a 2D drop's sigma / R taken off
-  for (const double sigma : {1.0, 5.0}) {
-    SCOPED_TRACE(sigma);
-    Case c = drop_case(2, 4.0e-3, sigma);
-    c.discretization.density = "continuity";  // the fill's start is the state
-    c.surface.delta = "patch";
-    c.surface.ambient_curvature = k_a;
-    EXPECT_EQ(c.ambient_pressure(), sigma * k_a);
-    Simulation<2> a(c, fill_bodies<2>(c));
-    const auto& p = a.particles();
-    double inside = 0.0;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < p.owned; ++i) {
-      if (p.position[i].norm() < 2.0e-3) {
-        inside += p.pressure[i];
-        ++n;
-      }
-    }
-    // Half the Laplace pressure sigma / R is left inside at the start.
-    EXPECT_NEAR(inside / n, 0.5 * sigma / 4.0e-3, 0.05 * sigma / 4.0e-3);
-  }
 }
 
 TEST(SurfaceForce, ClosedSphereSumsToEightPiR) {
@@ -178,27 +124,6 @@ TEST(SurfaceForce, MeasuredPatchKeepsTheClosedSumWhereTheSurfaceSpreads) {
     std::printf("  spacing %.1f h (%d particles): %.4f (2 pi = %.4f)\n", spacing, n, total,
                 2 * std::numbers::pi);
     EXPECT_NEAR(total, 2 * std::numbers::pi, 0.01 * 2 * std::numbers::pi) << spacing;
-  }
-}
-
-TEST(SurfaceForce, CappedPatchHoldsTheSpreadParticlesToTheCap) {
-  // The ring of the test above with [surface] patch_spacing_max = 1.15: where the particles are
-  // closer than the cap each keeps its measured patch (the sum stays 2 pi); where they spread
-  // to s > 1.15 h each carries 1.15 h, so the sum is 2 pi 1.15 / s.
-  const double h = 2.5e-4, radius = 16 * h, sigma = 2.5, cap = 1.15;
-  for (const double spacing : {1.0, 1.1, 1.4, 1.7}) {
-    const auto n = static_cast<int>(std::round(2 * std::numbers::pi * radius / (spacing * h)));
-    const double actual = 2 * std::numbers::pi * radius / (n * h);  // s / h of the ring built
-    ParticleStore<2> ring = ring_of(n, radius, h);
-    CellList<2> cells;
-    cells.build(ring.position, ring.owned, 2.0 * h * 1.04);
-    surface_tension_force_measured_patch(ring, cells, h, sigma, 0.0, cap);
-    const double total = inward_sum_over_sigma(ring, sigma);
-    const double expected = 2 * std::numbers::pi * std::min(1.0, cap / actual);
-    EXPECT_NEAR(total, expected, 0.01 * expected) << spacing;
-    if (actual > cap * 1.05) {  // the cap is what holds it: the uncapped sum is 2 pi
-      EXPECT_LT(total, 0.97 * 2 * std::numbers::pi) << spacing;
-    }
   }
 }
 
@@ -295,6 +220,7 @@ TEST(SurfaceForce, AngularCorrectionRemovesTheNetTorqueOfEachPiece) {
 
 TEST(SurfaceForce, PiecesFollowContact) {
   Case c = drop_case(2, 1.0e-3);
+  c.surface.momentum_correction = "per_piece";  // the pieces are labelled for the correction
   BodySpec b = c.bodies[0];
   b.center = {1.9e-3 + 2.0e-3, 0.0};  // gap 1.9 mm: apart
   c.bodies.push_back(b);

@@ -14,6 +14,11 @@ inline Case water_case(int dimension, double dx = 2.5e-4) {
   c.source = "<test>";
   c.name = "test";
   c.dimension = dimension;
+  // The paper's method, each test switching on the part of Meniscus's method it examines; with
+  // the surface force's net removed per piece, so that momentum is conserved to round-off.
+  c.method = kPaperMethod;
+  apply_method_preset(c);
+  c.surface.momentum_correction = "per_piece";
   c.fluid = {1000.0, 1.0e-3, 20.0, 0.0};
   c.discretization.spacing = dx;
   c.discretization.smoothing_ratio = 1.0;

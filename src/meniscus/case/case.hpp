@@ -29,18 +29,21 @@ struct FluidParams {
   friend bool operator==(const FluidParams&, const FluidParams&) = default;
 };
 
+// The method's choices below default to Meniscus's method, the same for every case (the reasons
+// are in docs/method.md) but for two that the dimension decides (apply_method_preset: the
+// defaults here are the 2D ones); apply_method_preset sets them to a named method.
 struct DiscretizationParams {
   double spacing = 2.5e-4;        // initial particle spacing dx, m
   double smoothing_ratio = 1.0;   // h / dx
   double xsph_epsilon = 0.5;      // Eq 4
   int reorder_every = 50;         // steps between cell reorderings (0: never)
-  std::string density = "summation";  // summation (Eqs 1-2, the paper's) | continuity
-  std::string viscous_gradient = "plain";  // plain | corrected (viscous_stress.hpp)
-  double density_diffusion = 0.0;  // delta of the delta-SPH density diffusion (0: off)
+  std::string density = "continuity";  // continuity | summation (Eqs 1-2, the paper's)
+  std::string viscous_gradient = "corrected";  // corrected | plain (viscous_stress.hpp)
+  double density_diffusion = 0.1;  // delta of the delta-SPH density diffusion (0: off)
   std::string density_diffusion_form = "laplacian";  // laplacian | corrected (momentum.hpp)
   double tensile_correction = 0.0;  // epsilon of Monaghan's artificial stress (0: off)
-  double shifting = 0.0;          // particle shifting coefficient A (0: off; particle_shifting.hpp)
-  std::string shifting_correction = "none";  // none | per_piece_angular (particle_shifting.hpp)
+  double shifting = 0.1;  // particle shifting coefficient A, 0.01 in 3D (0: off; particle_shifting.hpp)
+  std::string shifting_correction = "per_piece_angular";  // | none (particle_shifting.hpp)
 
   friend bool operator==(const DiscretizationParams&, const DiscretizationParams&) = default;
 };
@@ -48,16 +51,12 @@ struct DiscretizationParams {
 // Free-surface detection and interface reconstruction (paper sections 2.1-2.2).
 struct SurfaceCaseParams {
   std::string model = "zhang2010";     // zhang2010 | none (no detection, plain summation)
-  std::string detection = "per_evaluation";  // per_evaluation | per_step (simulation.hpp)
-  double detection_radius = 1.0;       // r / h of the coverage circle (2D) or sphere (3D)
-  std::string reconstruction = "paper";  // paper | high_order
-  std::string momentum_correction = "per_piece";  // per_piece | per_piece_angular | none
-  double ambient_curvature = 0.0;  // 1/m: a surrounding gas at sigma times it (surface_force.hpp)
-  std::string delta = "spacing";   // spacing (1/dx, Eq 7) | kernel | patch (surface_force.hpp)
-  // / h: cap on the measured patch's spacing (delta = patch); 2, the measurement's own range,
-  // is kMeasuredSpacingMax of surface_force.hpp: no cap.
-  double patch_spacing_max = 2.0;
-  std::string frame = "paper";  // 3D fit frame: paper (z' from O', Eq 24) | surface_plane | guarded
+  std::string detection = "per_step";  // per_step | per_evaluation (simulation.hpp)
+  double detection_radius = 1.3;       // r / h of the coverage circle (2D) or sphere (3D)
+  std::string reconstruction = "least_squares";  // least_squares | paper | high_order
+  std::string momentum_correction = "per_piece_angular";  // | per_piece | none
+  std::string delta = "patch";     // patch | spacing (1/dx, Eq 7) | kernel (surface_force.hpp)
+  std::string frame = "guarded";  // 3D fit frame: guarded | paper (z' from O', Eq 24) | surface_plane
   friend bool operator==(const SurfaceCaseParams&, const SurfaceCaseParams&) = default;
 };
 
@@ -65,9 +64,9 @@ struct SurfaceCaseParams {
 struct RelaxParams {
   std::int64_t packing_sweeps = 300;  // shifting sweeps of the packing (body_fitted.hpp)
   std::int64_t packing_rings = 0;     // packed fill: layers held around the packed core
-  std::int64_t steps = 0;       // at most; 0: no relaxation (the default, see relax.hpp)
+  double capillary_times = 1.0;  // at most, in capillary times sqrt(rho R^3 / sigma); 0: none
   double damping = 0.02;        // velocities times (1 - damping) after each step
-  double tolerance = 1.0e-4;    // m/s: stop when the largest speed is below
+  double tolerance = 0.01;      // stop when the largest speed is below this x capillary speed
   friend bool operator==(const RelaxParams&, const RelaxParams&) = default;
 };
 
@@ -95,7 +94,7 @@ struct BodySpec {
   std::vector<double> velocity;           // dimension components
   std::vector<double> angular_velocity;   // 1 component in 2D, 3 in 3D, rad/s about center
   double strain_rate = 0.0;               // 1/s: v += s (x, -y) in 2D, s (x, -y/2, -z/2) in 3D
-  std::string fill = "relaxed";           // relaxed (layers) | packed | lattice (fill.hpp)
+  std::string fill = "packed";  // packed (relaxed in 3D) | relaxed (layers) | lattice (fill.hpp)
   std::string initial_pressure = "laplace";  // laplace | zero (relaxed fill only)
 
   friend bool operator==(const BodySpec&, const BodySpec&) = default;
@@ -119,10 +118,18 @@ struct OutputParams {
   friend bool operator==(const OutputParams&, const OutputParams&) = default;
 };
 
+// The named methods of the top-level key `method`: meniscus (the defaults above) and zhang2010
+// (the reference paper's method as printed: summation density with Shepard on the surface, the
+// plain viscous gradient, no shifting, detection at every evaluation, the 3-point Lagrange fit in
+// 2D and the paper's MLS frame in 3D, delta = 1/dx, Eq 7 uncorrected, the lattice fill).
+inline constexpr const char* kDefaultMethod = "meniscus";
+inline constexpr const char* kPaperMethod = "zhang2010";
+
 struct Case {
   std::string source;  // the file it came from, or "<built-in default>"
   std::string name;
   int dimension = 2;
+  std::string method = kDefaultMethod;  // meniscus | zhang2010 (apply_method_preset)
   FluidParams fluid;
   DiscretizationParams discretization;
   SurfaceCaseParams surface;
@@ -133,12 +140,15 @@ struct Case {
   OutputParams output;
 
   double smoothing_length() const { return discretization.spacing * discretization.smoothing_ratio; }
-  // Pa: the gas pressure on the free surface, sigma ambient_curvature.
-  double ambient_pressure() const { return fluid.surface_tension * surface.ambient_curvature; }
   bool wants(const std::string& format) const;
 
   // Field by field, `source` included (the round trip of resolved_case_toml is tested with it).
   friend bool operator==(const Case&, const Case&) = default;
 };
+
+// Sets every choice of the method (discretization, surface, body fills, relaxation) to the values
+// of the named method c.method, leaving physics, geometry, resolution, time and output alone.
+// The case reader applies it before the keys a file or --set gives, which then override it.
+void apply_method_preset(Case& c);
 
 }  // namespace meniscus

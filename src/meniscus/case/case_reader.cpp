@@ -274,6 +274,19 @@ KeyValue Reader::read_value(const KeySpec& spec, const toml::node& node, int dim
   fail(key, "unsupported key type");
 }
 
+// The value an absent key takes: its default, or the named method's where c.method (read
+// before every key it affects) sets it otherwise in this dimension.
+KeyValue method_default(const Case& c, const KeySpec& spec, std::size_t body) {
+  Case defaults, preset;
+  defaults.dimension = preset.dimension = c.dimension;
+  defaults.bodies.resize(body + 1);
+  preset.bodies.resize(body + 1);
+  preset.method = c.method;
+  apply_method_preset(preset);
+  const KeyValue value = spec.get(preset, body);
+  return value == spec.get(defaults, body) ? spec.default_value : value;
+}
+
 void Reader::read_key(Case& c, const KeySpec& spec, std::size_t body,
                       const toml::node* node) const {
   const std::string key = display_key(spec, body);
@@ -295,7 +308,7 @@ void Reader::read_key(Case& c, const KeySpec& spec, std::size_t body,
   if (node != nullptr) {
     value = read_value(spec, *node, c.dimension, key);
   } else if (spec.presence == Presence::kDefault) {
-    value = spec.default_value;
+    value = method_default(c, spec, body);
     // Vector defaults of "zeros": their length depends on the dimension.
     if (auto* v = std::get_if<std::vector<double>>(&value); v && v->empty()) {
       v->assign(spec.type == KeyType::kRotation ? (c.dimension == 2 ? 1 : 3) : c.dimension, 0.0);
@@ -337,7 +350,12 @@ Case Reader::build(const toml::table& root) const {
       }
     }
   }
-  // The diffusion term is added to the continuity equation; a summation density has none.
+  // The diffusion term is added to the continuity equation; a summation density has none. Not
+  // given, the method's diffusion goes with the density a case chooses; given, it is refused.
+  if (c.discretization.density != "continuity" &&
+      root["discretization"]["density_diffusion"].node() == nullptr) {
+    c.discretization.density_diffusion = 0.0;
+  }
   if (c.discretization.density_diffusion > 0.0 && c.discretization.density != "continuity") {
     fail("discretization.density_diffusion",
          fmt::format("needs discretization.density = \"continuity\" (got \"{}\")",
@@ -349,24 +367,6 @@ Case Reader::build(const toml::table& root) const {
     fail("discretization.density_diffusion_form",
          "\"corrected\" needs discretization.density_diffusion > 0 (got 0: no diffusion to "
          "correct)");
-  }
-  // The gas pressure acts through the surface force (Eq 7's normal stress), which the run only
-  // applies with a surface tension and a surface model: without them it would be dropped
-  // silently.
-  if (c.surface.ambient_curvature != 0.0 &&
-      (c.surface.model == "none" || !(c.fluid.surface_tension > 0.0))) {
-    fail("surface.ambient_curvature",
-         fmt::format(
-             "needs the surface force, which is off here ({}): the gas pressure acts "
-             "through it",
-             c.surface.model == "none" ? "surface.model = \"none\"" : "fluid.surface_tension = 0"));
-  }
-  // The cap bounds the measured patch; the other deltas have none to bound.
-  if (c.surface.patch_spacing_max != SurfaceCaseParams{}.patch_spacing_max &&
-      c.surface.delta != "patch") {
-    fail("surface.patch_spacing_max",
-         fmt::format("caps the measured patch and needs surface.delta = \"patch\" (got \"{}\")",
-                     c.surface.delta));
   }
   // The guard box: both corners or neither, the lower below the upper on every axis.
   if (c.domain.has_box()) {
@@ -508,14 +508,15 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
   }
 }
 
-// The value equals the default (for the "(default)" mark of describe_case).
-bool is_default(const KeySpec& spec, const KeyValue& value) {
+// The value equals the default the case's method gives it in the case's dimension (for the
+// "(default)" mark of describe_case).
+bool is_default(const Case& c, const KeySpec& spec, std::size_t body, const KeyValue& value) {
   if (spec.presence != Presence::kDefault) return false;
   if (const auto* v = std::get_if<std::vector<double>>(&spec.default_value); v && v->empty()) {
     const auto& given = std::get<std::vector<double>>(value);
     return std::all_of(given.begin(), given.end(), [](double x) { return x == 0.0; });
   }
-  return value == spec.default_value;
+  return value == method_default(c, spec, body);
 }
 
 std::string comment(const KeySpec& spec) {
@@ -594,7 +595,7 @@ std::string describe_case(const Case& c) {
     const KeyValue value = spec.get(c, body);
     lines.push_back(
         {fmt::format("{} = {}", display_key(spec, body), toml_value_text(spec, value, c.dimension)),
-         comment(spec) + (is_default(spec, value) ? " (default)" : "")});
+         comment(spec) + (is_default(c, spec, body, value) ? " (default)" : "")});
   };
   for (const auto& spec : case_schema()) {
     if (!spec.is_body_key()) add(spec, 0);

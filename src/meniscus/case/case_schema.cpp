@@ -49,6 +49,19 @@ std::vector<KeySpec> build_schema() {
          return static_cast<std::int64_t>(c.dimension);
        }});
 
+  add({.path = "method",
+       .type = T::kString,
+       .presence = P::kDefault,
+       .default_value = std::string(kDefaultMethod),
+       .choices = {kDefaultMethod, kPaperMethod},
+       .description = "the method, whose choices every key of [discretization], [surface] and "
+                      "[relax] and body.fill not given take: meniscus (the program's, the same for "
+                      "every case; docs/method.md) or zhang2010 (the reference paper's as printed: "
+                      "summation density, Shepard on the surface, plain viscous gradient, no "
+                      "shifting, the 3-point / MLS fit, delta 1/dx, the lattice fill)",
+       .set = [](Case& c, std::size_t, const KeyValue& v) { c.method = as_string(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.method; }});
+
   // ---- [fluid]
   add({.path = "fluid.density",
        .type = T::kFloat,
@@ -138,7 +151,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "discretization.density",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("summation"),
+       .default_value = std::string(DiscretizationParams{}.density),
        .choices = {"summation", "continuity"},
        .description = "density: summation (Eq 1, Shepard-normalised on the surface by Eq 2; the "
                       "paper's) or continuity (d rho/dt = sum m_j v_ij . grad W_ij, integrated "
@@ -150,7 +163,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "discretization.viscous_gradient",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("plain"),
+       .default_value = std::string(DiscretizationParams{}.viscous_gradient),
        .choices = {"plain", "corrected"},
        .description = "velocity gradient of the viscous stress (Eq 6): plain (the paper's SPH "
                       "gradient) or corrected (renormalised so that it is exact for linear "
@@ -164,7 +177,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "discretization.density_diffusion",
        .type = T::kFloat,
        .presence = P::kDefault,
-       .default_value = 0.0,
+       .default_value = DiscretizationParams{}.density_diffusion,
        .lower = at_least(0),
        .upper = at_most(1),
        .description = "delta of the density diffusion added to the continuity equation, "
@@ -196,7 +209,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "discretization.tensile_correction",
        .type = T::kFloat,
        .presence = P::kDefault,
-       .default_value = 0.0,
+       .default_value = DiscretizationParams{}.tensile_correction,
        .lower = at_least(0),
        .upper = at_most(1),
        .description = "epsilon of Monaghan's (2000) artificial stress against the tensile "
@@ -213,11 +226,12 @@ std::vector<KeySpec> build_schema() {
   add({.path = "discretization.shifting",
        .type = T::kFloat,
        .presence = P::kDefault,
-       .default_value = 0.0,
+       .default_value = DiscretizationParams{}.shifting,
        .lower = at_least(0),
        .upper = at_most(0.5),
        .description = "particle shifting after each step, dr = -A h^2 grad C, tangential near "
-                      "the surface (particle_shifting.hpp); 0 is the paper's method",
+                      "the surface (particle_shifting.hpp); the method's A is 0.1 in 2D and 0.01 "
+                      "in 3D (docs/method.md); 0 is the paper's",
        .set = [](Case& c, std::size_t,
                  const KeyValue& v) { c.discretization.shifting = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.discretization.shifting; }});
@@ -225,7 +239,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "discretization.shifting_correction",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("none"),
+       .default_value = std::string(DiscretizationParams{}.shifting_correction),
        .choices = {"none", "per_piece_angular"},
        .description = "shifting moves particles without their velocities, which changes the "
                       "angular momentum: per_piece_angular removes each connected piece's gain "
@@ -252,7 +266,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "surface.detection",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("per_evaluation"),
+       .default_value = std::string(SurfaceCaseParams{}.detection),
        .choices = {"per_evaluation", "per_step"},
        .description = "when the coverage test runs: per_evaluation (at the predicted state "
                       "and at the step's end) or per_step (once per step, at its end; the "
@@ -263,7 +277,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "surface.detection_radius",
        .type = T::kFloat,
        .presence = P::kDefault,
-       .default_value = 1.0,
+       .default_value = SurfaceCaseParams{}.detection_radius,
        .lower = above(0.8660254037844386),
        .upper = at_most(2.0),
        .description = "radius of the coverage circle (2D) / sphere (3D) as a ratio to h; above "
@@ -277,7 +291,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "surface.reconstruction",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("paper"),
+       .default_value = std::string(SurfaceCaseParams{}.reconstruction),
        .choices = {"paper", "high_order", "least_squares"},
        .description = "interface fit: paper (3-point Lagrange in 2D, quadratic MLS in 3D), "
                       "high_order, or least_squares (2D: weighted quadratic over all surface "
@@ -289,7 +303,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "surface.frame",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("paper"),
+       .default_value = std::string(SurfaceCaseParams{}.frame),
        .choices = {"paper", "surface_plane", "guarded"},
        .description = "3D: the local frame of the MLS fit. paper: z' from O', the centroid of the "
                       "neighbours, to the particle (Eq 24); surface_plane: z' normal to the plane "
@@ -302,30 +316,10 @@ std::vector<KeySpec> build_schema() {
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.frame = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.frame; }});
 
-  add({.path = "surface.ambient_curvature",
-       .type = T::kFloat,
-       .presence = P::kDefault,
-       .default_value = 0.0,
-       .lower = at_least(-1e6),
-       .upper = at_most(1e6),
-       .description = "1/m, the pressure of a surrounding gas on the free surface in units of "
-                      "sigma, so that it follows sigma through a sweep: Eq 7's normal stress "
-                      "becomes sigma (kappa + ambient_curvature), and a relaxed fill's "
-                      "initial_pressure = laplace starts at the Laplace pressure plus the gas's "
-                      "(0: the paper's; -1 / (2 R): half a round 2D drop's Laplace pressure "
-                      "sigma / R taken off; -1 / R in 3D, whose Laplace pressure is 2 sigma / R; "
-                      "needs fluid.surface_tension > 0 and the zhang2010 model, whose force "
-                      "carries it). It cannot change an incompressible drop's motion; in this "
-                      "scheme the absolute pressure stiffens the particle arrangement, so it "
-                      "does (docs/validation.md)",
-       .set = [](Case& c, std::size_t,
-                 const KeyValue& v) { c.surface.ambient_curvature = as_float(v); },
-       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.ambient_curvature; }});
-
   add({.path = "surface.momentum_correction",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("per_piece"),
+       .default_value = std::string(SurfaceCaseParams{}.momentum_correction),
        .choices = {"per_piece", "per_piece_angular", "none"},
        .description = "the paper's surface force is not pairwise: per_piece removes each "
                       "connected piece of fluid's net surface force evenly over its surface "
@@ -339,7 +333,7 @@ std::vector<KeySpec> build_schema() {
   add({.path = "surface.delta",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("spacing"),
+       .default_value = std::string(SurfaceCaseParams{}.delta),
        .choices = {"spacing", "kernel", "patch"},
        .description = "surface delta function of Eq 7: spacing (1/dx, the paper's), kernel "
                       "(2 n . sum V_j grad W_ij, the value that balances the scheme's own "
@@ -348,26 +342,10 @@ std::vector<KeySpec> build_schema() {
                       "particles around it; surface_force.hpp)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.delta = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.delta; }});
-  add({.path = "surface.patch_spacing_max",
-       .type = T::kFloat,
-       .presence = P::kDefault,
-       .default_value = SurfaceCaseParams{}.patch_spacing_max,
-       .lower = above(0.5),
-       .upper = at_most(2),
-       .description = "with delta = patch, the largest spacing s / h a surface particle's "
-                      "measured patch s^(dim-1) may take: where few surface particles share its "
-                      "face (corners, edges, jets) the count reads sparse and the patch large, "
-                      "and the cap keeps Eq 7 near the paper's dx^(dim-1) there (2: the "
-                      "measurement's own range, no cap; surface_force.hpp)",
-       .set = [](Case& c, std::size_t,
-                 const KeyValue& v) { c.surface.patch_spacing_max = as_float(v); },
-       .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.patch_spacing_max; }});
-
-  // ---- [relax]
   add({.path = "relax.packing_sweeps",
        .type = T::kInteger,
        .presence = P::kDefault,
-       .default_value = std::int64_t{300},
+       .default_value = RelaxParams{}.packing_sweeps,
        .lower = at_least(0),
        .upper = at_most(100000),
        .description = "relaxed fill: particle-shifting sweeps that pack curved bodies with a "
@@ -386,17 +364,20 @@ std::vector<KeySpec> build_schema() {
                       "0 packs the whole body with only its outer layer held to the shape",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.packing_rings = as_integer(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.packing_rings; }});
-  add({.path = "relax.steps",
-       .type = T::kInteger,
+  add({.path = "relax.capillary_times",
+       .type = T::kFloat,
        .presence = P::kDefault,
-       .default_value = std::int64_t{0},
+       .default_value = RelaxParams{}.capillary_times,
        .lower = at_least(0),
-       .upper = at_most(1.0e7),
-       .description = "relaxed or packed fill: at most this many damped steps to bring curved "
-                      "bodies to rest in their equal-volume circle / sphere before the run "
-                      "(relax.hpp); 0: none",
-       .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.steps = as_integer(v); },
-       .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.steps; }});
+       .upper = at_most(1000),
+       .description = "packed or relaxed fill of curved bodies with surface tension: before the "
+                      "run each is brought towards rest in its equal-volume circle / sphere by "
+                      "damped SPH, for at most this many capillary times sqrt(rho R^3 / sigma) "
+                      "of the largest such body (R its equal-volume radius; it stops earlier at "
+                      "relax.tolerance), then stretched back onto its shape (relax.hpp); 0: none",
+       .set = [](Case& c, std::size_t,
+                 const KeyValue& v) { c.relax.capillary_times = as_float(v); },
+       .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.capillary_times; }});
   add({.path = "relax.damping",
        .type = T::kFloat,
        .presence = P::kDefault,
@@ -409,10 +390,11 @@ std::vector<KeySpec> build_schema() {
   add({.path = "relax.tolerance",
        .type = T::kFloat,
        .presence = P::kDefault,
-       .default_value = 1.0e-4,
+       .default_value = RelaxParams{}.tolerance,
        .lower = above(0),
-       .unit = "m/s",
-       .description = "relaxation stops once the largest speed is below this",
+       .upper = at_most(1),
+       .description = "relaxation stops once the largest speed is below this fraction of the "
+                      "capillary speed sqrt(sigma / (rho R)) of the largest relaxed body",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.relax.tolerance = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.relax.tolerance; }});
 
@@ -571,14 +553,15 @@ std::vector<KeySpec> build_schema() {
   add({.path = "body.fill",
        .type = T::kString,
        .presence = P::kDefault,
-       .default_value = std::string("relaxed"),
+       .default_value = std::string(BodySpec{}.fill),
        .choices = {"relaxed", "packed", "lattice"},
        .description =
            "initial particles: relaxed (curved shapes: concentric rings / shells stretched onto "
            "the shape), packed (curved shapes: the lattice packed by particle shifting with the "
            "outer layer held to the shape), both with rectangles and boxes on the lattice and "
-           "masses solved for a uniform summation density (body_fitted.hpp, fill.hpp); or lattice (the paper's: centre + (k + 0 or 1/2) dx per axis, equal "
-           "masses rho0 dx^dim)",
+           "masses solved for a uniform summation density (body_fitted.hpp, fill.hpp); or lattice "
+           "(the paper's: centre + (k + 0 or 1/2) dx per axis, equal masses rho0 dx^dim); the "
+           "method's is packed in 2D and relaxed in 3D (docs/method.md)",
        .set = [](Case& c, std::size_t b, const KeyValue& v) { c.bodies[b].fill = as_string(v); },
        .get = [](const Case& c, std::size_t b) -> KeyValue { return c.bodies[b].fill; }});
   add({.path = "body.initial_pressure",

@@ -12,27 +12,23 @@
 namespace meniscus {
 
 template <int Dim>
-void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing,
-                           double ambient_pressure) {
+void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing) {
   const std::size_t owned = store.owned;
-  const double ambient_curvature = ambient_pressure / surface_tension;  // p_a as sigma kappa
   const double patch = std::pow(spacing, Dim - 1);  // interface area per surface particle
   const double scale = -surface_tension * patch;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
     store.body_force[i] = store.surface[i]
                               ? Vec<Dim>(scale / store.volume[i] *
-                                         (store.curvature[i] + ambient_curvature) * store.normal[i])
+                                         store.curvature[i] * store.normal[i])
                               : Vec<Dim>::Zero();
   }
 }
 
 template <int Dim>
 void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                        const CubicSpline<Dim>& kernel, double surface_tension,
-                                        double ambient_pressure) {
+                                        const CubicSpline<Dim>& kernel, double surface_tension) {
   const std::size_t owned = store.owned;
-  const double ambient_curvature = ambient_pressure / surface_tension;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
     if (!store.surface[i]) {
@@ -46,7 +42,7 @@ void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellLis
     }
     const double delta = std::max(0.0, 2.0 * store.normal[i].dot(grad));
     store.body_force[i] =
-        (-surface_tension * delta * (store.curvature[i] + ambient_curvature)) * store.normal[i];
+        (-surface_tension * delta * store.curvature[i]) * store.normal[i];
   }
 }
 
@@ -99,9 +95,8 @@ class SpacingFromSurfaceDensity {
 template <int Dim>
 class MeasuredPatch {
  public:
-  explicit MeasuredPatch(double smoothing_length, double largest_spacing = kMeasuredSpacingMax)
-      : largest_spacing_(largest_spacing),
-        h_(smoothing_length),
+  explicit MeasuredPatch(double smoothing_length)
+      : h_(smoothing_length),
         kernel_(smoothing_length),
         support2_(kernel_.support_radius() * kernel_.support_radius()),
         w0_(kernel_.value(0.0)),
@@ -117,12 +112,11 @@ class MeasuredPatch {
       const double r2 = (store.position[i] - store.position[j]).squaredNorm();
       if (r2 < support2_) density += kernel_.value(std::sqrt(r2));
     }
-    const double spacing = std::min(calibration.spacing(density * h_power_), largest_spacing_);
+    const double spacing = calibration.spacing(density * h_power_);
     return std::pow(spacing * h_, Dim - 1);
   }
 
  private:
-  double largest_spacing_;  // / h
   double h_;
   CubicSpline<Dim - 1> kernel_;
   double support2_, w0_, h_power_;
@@ -132,11 +126,9 @@ class MeasuredPatch {
 
 template <int Dim>
 void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                          double smoothing_length, double surface_tension,
-                                          double ambient_pressure, double largest_spacing) {
-  const MeasuredPatch<Dim> patch_of(smoothing_length, largest_spacing);
+                                          double smoothing_length, double surface_tension) {
+  const MeasuredPatch<Dim> patch_of(smoothing_length);
   const std::size_t owned = store.owned;
-  const double ambient_curvature = ambient_pressure / surface_tension;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < owned; ++i) {
     if (!store.surface[i]) {
@@ -145,8 +137,7 @@ void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellL
     }
     const double patch = patch_of(store, cells, i);
     store.body_force[i] =
-        (-surface_tension * patch / store.volume[i] * (store.curvature[i] + ambient_curvature)) *
-        store.normal[i];
+        (-surface_tension * patch / store.volume[i] * store.curvature[i]) * store.normal[i];
   }
 }
 
@@ -204,16 +195,16 @@ double remove_net_surface_torque(ParticleStore<Dim>& store, const ConnectedPiece
                                     torque, store.body_force, work);
 }
 
-template void surface_tension_force<2>(ParticleStore<2>&, double, double, double);
-template void surface_tension_force<3>(ParticleStore<3>&, double, double, double);
+template void surface_tension_force<2>(ParticleStore<2>&, double, double);
+template void surface_tension_force<3>(ParticleStore<3>&, double, double);
 template void surface_tension_force_kernel_delta<2>(ParticleStore<2>&, const CellList<2>&,
-                                                    const CubicSpline<2>&, double, double);
+                                                    const CubicSpline<2>&, double);
 template void surface_tension_force_kernel_delta<3>(ParticleStore<3>&, const CellList<3>&,
-                                                    const CubicSpline<3>&, double, double);
+                                                    const CubicSpline<3>&, double);
 template void surface_tension_force_measured_patch<2>(ParticleStore<2>&, const CellList<2>&, double,
-                                                      double, double, double);
+                                                      double);
 template void surface_tension_force_measured_patch<3>(ParticleStore<3>&, const CellList<3>&, double,
-                                                      double, double, double);
+                                                      double);
 template double measured_surface_area<2>(const ParticleStore<2>&, const CellList<2>&, double,
                                          std::vector<double>&);
 template double measured_surface_area<3>(const ParticleStore<3>&, const CellList<3>&, double,

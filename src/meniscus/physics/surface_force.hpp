@@ -26,13 +26,8 @@ namespace meniscus {
 
 // Writes store.body_force for the owned particles: Eq 7 on surface particles, zero elsewhere.
 // Reads store.volume (set by the density stage).
-// Each function that writes Eq 7 adds the pressure of a surrounding gas to the normal stress
-// sigma kappa: sigma kappa + p_ambient (sigma times [surface] ambient_curvature,
-// Case::ambient_pressure(); 0: the paper's). An incompressible drop's motion does not depend on
-// it; this scheme's does (docs/validation.md, "The drop's own pressure stiffens it").
 template <int Dim>
-void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing,
-                           double ambient_pressure = 0.0);
+void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing);
 
 // Eq 7 with the delta function the scheme itself implies ([surface] delta = "kernel"). A
 // surface particle in fluid of pressure p is pushed outward by the symmetric pressure term of
@@ -43,8 +38,7 @@ void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, do
 //   f_i = -sigma kappa_i n_i 2 G_i.
 template <int Dim>
 void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                        const CubicSpline<Dim>& kernel, double surface_tension,
-                                        double ambient_pressure = 0.0);
+                                        const CubicSpline<Dim>& kernel, double surface_tension);
 
 // Eq 7 with the interface patch each surface particle carries measured instead of assumed
 // ([surface] delta = "patch"): the number density of surface particles around i,
@@ -55,16 +49,11 @@ void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellLis
 // stretched and its particles spread apart, each carries the larger patch, so the force per
 // unit area stays sigma kappa:
 //   f_i = -sigma kappa_i n_i s_i^(dim-1) / V_i.
-// `largest_spacing` (/ h; [surface] patch_spacing_max) caps s_i: where few surface particles
-// share i's face (a cube's corners and edges, the jets that fill its faces) the density reads
-// low and the patch large, and the capped patch keeps Eq 7 near the paper's there. The default
-// is the end of the calibration table: no cap beyond it.
+// s_i is read within the calibration table's range, [0.5 h, 2 h].
 inline constexpr double kMeasuredSpacingMax = 2.0;  // / h
 template <int Dim>
 void surface_tension_force_measured_patch(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                          double smoothing_length, double surface_tension,
-                                          double ambient_pressure = 0.0,
-                                          double largest_spacing = kMeasuredSpacingMax);
+                                          double smoothing_length, double surface_tension);
 
 // The interface area sum_i s_i^(dim-1) over the surface particles, with the patch of
 // surface_tension_force_measured_patch (m^2 in 3D, m in 2D). Needs the normals of the last

@@ -225,10 +225,9 @@ void quiet_start(const Case& c, const std::vector<Shape<Dim>>& shapes,
   for (std::size_t b = 0; b < shapes.size(); ++b) {
     if (c.bodies[b].fill == "lattice") continue;
     any = true;
-    // The pressure inside at equilibrium: the Laplace pressure plus the gas's around it.
-    const double p = tension && c.bodies[b].initial_pressure == "laplace"
-                         ? laplace_pressure(c, shapes[b]) + c.ambient_pressure()
-                         : 0.0;
+    // The pressure inside at equilibrium: the Laplace pressure.
+    const double p =
+        tension && c.bodies[b].initial_pressure == "laplace" ? laplace_pressure(c, shapes[b]) : 0.0;
     for (std::size_t i = first[b]; i < first[b + 1]; ++i) {
       target[i] = rho0 + p / c2;
       adjustable[i] = 1;

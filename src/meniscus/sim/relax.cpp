@@ -2,15 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
+#include "meniscus/integration/time_step.hpp"
 #include "meniscus/setup/shapes.hpp"
 #include "meniscus/sim/simulation.hpp"
 
 namespace meniscus {
 
 bool relaxes_body(const Case& c, std::size_t b) {
-  if (!(c.fluid.surface_tension > 0.0) || c.surface.model == "none" || c.relax.steps == 0) {
+  if (!(c.fluid.surface_tension > 0.0) || c.surface.model == "none" ||
+      !(c.relax.capillary_times > 0.0)) {
     return false;
   }
   const BodySpec& body = c.bodies.at(b);
@@ -18,6 +21,39 @@ bool relaxes_body(const Case& c, std::size_t b) {
   const ShapeKind kind = c.dimension == 2 ? Shape<2>::from_body(body, dx).kind()
                                           : Shape<3>::from_body(body, dx).kind();
   return body.fill != "lattice" && kind == ShapeKind::kEllipsoid;
+}
+
+namespace {
+
+// The equal-volume radius of the largest relaxed body (0 where none relaxes): its capillary
+// time sets the relaxation's length and its capillary speed the tolerance.
+double largest_relaxed_radius(const Case& c) {
+  double largest = 0.0;
+  const double dx = c.discretization.spacing;
+  for (std::size_t b = 0; b < c.bodies.size(); ++b) {
+    if (!relaxes_body(c, b)) continue;
+    const double v = c.dimension == 2 ? Shape<2>::from_body(c.bodies[b], dx).volume()
+                                      : Shape<3>::from_body(c.bodies[b], dx).volume();
+    largest = std::max(largest, c.dimension == 2 ? std::sqrt(v / std::numbers::pi)
+                                                 : std::cbrt(3.0 * v / (4.0 * std::numbers::pi)));
+  }
+  return largest;
+}
+
+}  // namespace
+
+long relaxation_steps(const Case& c) {
+  const double r = largest_relaxed_radius(c);
+  if (r == 0.0) return 0;
+  const double capillary_time = std::sqrt(c.fluid.density * r * r * r / c.fluid.surface_tension);
+  return static_cast<long>(
+      std::ceil(c.relax.capillary_times * capillary_time / time_step_limits(c).dt()));
+}
+
+double relaxation_speed_tolerance(const Case& c) {
+  const double r = largest_relaxed_radius(c);
+  if (r == 0.0) return 0.0;
+  return c.relax.tolerance * std::sqrt(c.fluid.surface_tension / (c.fluid.density * r));
 }
 
 template <int Dim>
@@ -51,7 +87,9 @@ RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
   Simulation<Dim> sim(rc, std::move(sphere));
   const double keep = 1.0 - c.relax.damping;
   report.ran = true;
-  for (long s = 0; s < c.relax.steps; ++s) {
+  const long steps = relaxation_steps(c);
+  const double tolerance = relaxation_speed_tolerance(c);
+  for (long s = 0; s < steps; ++s) {
     sim.step();
     auto& p = sim.particles();
     double vmax2 = 0.0;
@@ -62,7 +100,7 @@ RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
     report.steps = s + 1;
     report.final_max_speed = std::sqrt(vmax2);
     if (s == 0) report.initial_max_speed = report.final_max_speed;
-    if (s > 10 && report.final_max_speed < c.relax.tolerance) break;
+    if (s > 10 && report.final_max_speed < tolerance) break;
   }
   report.simulated_time = sim.time();
   // Back onto the shapes. The simulation reordered its particles; ids say where each came from.

@@ -14,9 +14,11 @@
 // the packing (body_fitted.hpp), keeping its masses and, for the continuity density, its
 // relaxed densities. Rectangles and boxes are not relaxed (with surface tension they are not an
 // equilibrium shape to relax in).
-// fill = "packed" bodies relax the same way when `relax.steps` asks for it (the 2D drop case
-// files, which never reach the tolerance, so that all their steps run: docs/validation.md, "A
-// relaxed start for the 2D drops").
+// fill = "packed" bodies relax the same way. Its measures are the drop's own: it stops once
+// the largest speed is below `relax.tolerance` of the capillary speed sqrt(sigma / (rho R)) of
+// the largest relaxed body (the start's motion is then as small as the spurious currents a
+// static drop may keep), and after `relax.capillary_times` capillary times sqrt(rho R^3 / sigma)
+// at most.
 #include <cstddef>
 
 #include "meniscus/case/case.hpp"
@@ -33,9 +35,17 @@ struct RelaxReport {
   double min_density = 0.0, max_density = 0.0;  // kg/m^3 after relaxation
 };
 
-// Whether relax_bodies relaxes body b of `c`: surface tension on, relax.steps > 0, and a
-// circle, ellipse, sphere or ellipsoid not filled as a lattice.
+// Whether relax_bodies relaxes body b of `c`: surface tension on, relax.capillary_times > 0,
+// and a circle, ellipse, sphere or ellipsoid not filled as a lattice.
 bool relaxes_body(const Case& c, std::size_t b);
+
+// The steps of the relaxation at the run's time step (at most: it stops at the tolerance);
+// 0 where no body relaxes.
+long relaxation_steps(const Case& c);
+
+// m/s: the relaxation stops once the largest speed is below this, relax.tolerance times the
+// capillary speed sqrt(sigma / (rho R)) of the largest relaxed body; 0 where none relaxes.
+double relaxation_speed_tolerance(const Case& c);
 
 // Relaxes the particles of every body with fill = "relaxed" or "packed" and an ellipsoidal
 // shape, in place.

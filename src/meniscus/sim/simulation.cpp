@@ -94,8 +94,6 @@ void Simulation<Dim>::init(const Case& c) {
     delta_ = c.surface.delta == "kernel"  ? SurfaceDelta::kKernel
              : c.surface.delta == "patch" ? SurfaceDelta::kPatch
                                           : SurfaceDelta::kSpacing;
-    patch_spacing_max_ = c.surface.patch_spacing_max;
-    ambient_pressure_ = c.ambient_pressure();
     correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction != "none";
     correct_torque_ = correct_momentum_ && c.surface.momentum_correction == "per_piece_angular";
   }
@@ -201,17 +199,14 @@ void Simulation<Dim>::evaluate(bool detect) {
   if (surface_ && surface_tension_ > 0.0) {
     switch (delta_) {
       case SurfaceDelta::kKernel:
-        surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_,
-                                           ambient_pressure_);
+        surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_);
         break;
       case SurfaceDelta::kPatch:
         surface_tension_force_measured_patch(store_, cells_, kernel_.smoothing_length(),
-                                             surface_tension_, ambient_pressure_,
-                                             patch_spacing_max_);
+                                             surface_tension_);
         break;
       case SurfaceDelta::kSpacing:
-        surface_tension_force(store_, surface_tension_, params_.spacing,
-                              ambient_pressure_);  // Eq 7
+        surface_tension_force(store_, surface_tension_, params_.spacing);  // Eq 7
         break;
     }
     if (correct_momentum_) {

@@ -197,8 +197,6 @@ class Simulation {
   StageSeconds stage_seconds_;
   // [surface] delta: which of Eq 7's delta functions (surface_force.hpp).
   enum class SurfaceDelta { kSpacing, kKernel, kPatch } delta_ = SurfaceDelta::kSpacing;
-  double patch_spacing_max_ = kMeasuredSpacingMax;  // / h, [surface] patch_spacing_max
-  double ambient_pressure_ = 0.0;  // Pa, Case::ambient_pressure(): added to sigma kappa in Eq 7
   double shifting_ = 0.0;
   std::vector<Vec<Dim>> shift_;
   bool correct_shift_rotation_ = false;  // shifting_correction = "per_piece_angular"

@@ -273,9 +273,7 @@ void fill_cost(PaperRunSpec& s) {
   s.output_every = c.output.every;
   s.estimated_particles = estimate_particle_count(c);
   s.time_step = time_step_limits(c).dt();
-  bool relaxes = false;
-  for (std::size_t b = 0; b < c.bodies.size(); ++b) relaxes = relaxes || relaxes_body(c, b);
-  s.relaxation_steps = relaxes ? static_cast<double>(c.relax.steps) : 0.0;
+  s.relaxation_steps = static_cast<double>(relaxation_steps(c));
 }
 
 std::string strip_time_text(double t) { return fmt::format("t = {:.2f} ms", 1e3 * t); }

@@ -63,8 +63,8 @@ struct PaperRunSpec {
   // The cost: particles estimated from the bodies' volume / dx^dim, steps from the time step.
   double estimated_particles = 0.0;
   double time_step = 0.0;
-  // Steps of the relaxation before the run (relax.hpp), at most relax.steps: it stops early at
-  // its tolerance. Counted on every particle of the case.
+  // Steps of the relaxation before the run (relaxation_steps of relax.hpp; it may stop early at
+  // its tolerance). Counted on every particle of the case.
   double relaxation_steps = 0.0;
   double estimated_steps() const;    // of the run, without the relaxation
   double particle_steps() const;     // run and relaxation
