@@ -185,6 +185,17 @@ TEST(CaseDefaults, FilledInWhenAbsent) {
   EXPECT_FALSE(c.wants("csv"));
 }
 
+TEST(CaseDefaults, SchemaDefaultsAreTheDefaultBuiltCase) {
+  // The reader takes an absent key's value from a default-built Case (with the method's
+  // choices for its dimension): every default the schema shows must be that Case's own.
+  Case built;
+  built.bodies.resize(1);
+  for (const auto& spec : case_schema()) {
+    if (spec.presence != Presence::kDefault) continue;
+    EXPECT_EQ(spec.get(built, 0), spec.default_value) << spec.path;
+  }
+}
+
 TEST(CaseDefaults, IntegerAcceptedForFloat) {
   const Case c =
       read_case_text(replace(minimal_case(), "density = 1000.0", "density = 998"), "int.toml");

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "meniscus/core/ball_radius.hpp"
+
 namespace meniscus {
 namespace {
 
@@ -203,8 +205,7 @@ double equivalent_viscosity(int dimension, int n, double surface_tension, double
 double equivalent_radius(int dimension, double volume) {
   check(dimension, 2);
   check_positive("volume", volume);
-  return dimension == 2 ? std::sqrt(volume / std::numbers::pi)
-                        : std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
+  return ball_radius(dimension, volume);
 }
 
 }  // namespace meniscus

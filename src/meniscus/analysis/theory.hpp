@@ -64,8 +64,8 @@ ViscousMode viscous_drop_mode(int dimension, int n, double surface_tension, doub
 double equivalent_viscosity(int dimension, int n, double surface_tension, double density,
                             double radius, double gamma);
 
-// The radius of the disc (2D, V an area) or ball (3D) of volume V:
-//   2D R = sqrt(V / pi), 3D R = cbrt(3 V / (4 pi)).
+// The radius of the disc (2D, V an area) or ball (3D) of volume V (ball_radius), checked:
+// throws std::invalid_argument for a dimension other than 2 or 3 or a volume not above 0.
 double equivalent_radius(int dimension, double volume);
 
 }  // namespace meniscus

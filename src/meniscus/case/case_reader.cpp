@@ -274,17 +274,16 @@ KeyValue Reader::read_value(const KeySpec& spec, const toml::node& node, int dim
   fail(key, "unsupported key type");
 }
 
-// The value an absent key takes: its default, or the named method's where c.method (read
-// before every key it affects) sets it otherwise in this dimension.
+// The value an absent key takes: a default-built Case's (whose fields are the schema's
+// defaults) with c.method's choices for c's dimension. c.method and c.dimension are read before
+// every key they affect.
 KeyValue method_default(const Case& c, const KeySpec& spec, std::size_t body) {
-  Case defaults, preset;
-  defaults.dimension = preset.dimension = c.dimension;
-  defaults.bodies.resize(body + 1);
-  preset.bodies.resize(body + 1);
+  Case preset;
+  preset.dimension = c.dimension;
   preset.method = c.method;
+  preset.bodies.resize(body + 1);
   apply_method_preset(preset);
-  const KeyValue value = spec.get(preset, body);
-  return value == spec.get(defaults, body) ? spec.default_value : value;
+  return spec.get(preset, body);
 }
 
 void Reader::read_key(Case& c, const KeySpec& spec, std::size_t body,

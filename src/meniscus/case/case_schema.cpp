@@ -343,6 +343,7 @@ std::vector<KeySpec> build_schema() {
                       "spacing in 3D (docs/method.md)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.delta = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.delta; }});
+  // ---- [relax]
   add({.path = "relax.packing_sweeps",
        .type = T::kInteger,
        .presence = P::kDefault,

@@ -203,10 +203,7 @@ void validate_geometry_dim(const Case& c) {
 // that size holds at equilibrium, sigma (dim - 1) / R.
 template <int Dim>
 double laplace_pressure(const Case& c, const Shape<Dim>& shape) {
-  const double v = shape.volume();
-  const double r = Dim == 2 ? std::sqrt(v / std::numbers::pi)
-                            : std::cbrt(3.0 * v / (4.0 * std::numbers::pi));
-  return c.fluid.surface_tension * (Dim - 1) / r;
+  return c.fluid.surface_tension * (Dim - 1) / shape.equivalent_radius();
 }
 
 // Masses of relaxed bodies solved so that the summation density (Eq 1) is uniform: rho0, or

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "meniscus/case/case.hpp"
+#include "meniscus/core/ball_radius.hpp"
 #include "meniscus/core/vector.hpp"
 
 namespace meniscus {
@@ -41,6 +42,8 @@ class Shape {
   V lower() const { return center_ - half_extent_; }  // bounding box
   V upper() const { return center_ + half_extent_; }
   double volume() const;  // area in 2D
+  // The radius of the circle / sphere of the same area / volume.
+  double equivalent_radius() const { return ball_radius(Dim, volume()); }
 
  private:
   ShapeKind kind_;

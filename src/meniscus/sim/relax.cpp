@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "meniscus/integration/time_step.hpp"
@@ -32,22 +31,23 @@ double largest_relaxed_radius(const Case& c) {
   const double dx = c.discretization.spacing;
   for (std::size_t b = 0; b < c.bodies.size(); ++b) {
     if (!relaxes_body(c, b)) continue;
-    const double v = c.dimension == 2 ? Shape<2>::from_body(c.bodies[b], dx).volume()
-                                      : Shape<3>::from_body(c.bodies[b], dx).volume();
-    largest = std::max(largest, c.dimension == 2 ? std::sqrt(v / std::numbers::pi)
-                                                 : std::cbrt(3.0 * v / (4.0 * std::numbers::pi)));
+    largest = std::max(largest, c.dimension == 2
+                                    ? Shape<2>::from_body(c.bodies[b], dx).equivalent_radius()
+                                    : Shape<3>::from_body(c.bodies[b], dx).equivalent_radius());
   }
   return largest;
 }
 
 }  // namespace
 
-long relaxation_steps(const Case& c) {
+double relaxation_time(const Case& c) {
   const double r = largest_relaxed_radius(c);
-  if (r == 0.0) return 0;
-  const double capillary_time = std::sqrt(c.fluid.density * r * r * r / c.fluid.surface_tension);
-  return static_cast<long>(
-      std::ceil(c.relax.capillary_times * capillary_time / time_step_limits(c).dt()));
+  if (r == 0.0) return 0.0;
+  return c.relax.capillary_times * std::sqrt(c.fluid.density * r * r * r / c.fluid.surface_tension);
+}
+
+long relaxation_steps(const Case& c) {
+  return static_cast<long>(std::ceil(relaxation_time(c) / time_step_limits(c).dt()));
 }
 
 double relaxation_speed_tolerance(const Case& c) {
@@ -87,9 +87,9 @@ RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
   Simulation<Dim> sim(rc, std::move(sphere));
   const double keep = 1.0 - c.relax.damping;
   report.ran = true;
-  const long steps = relaxation_steps(c);
+  const double duration = relaxation_time(c);
   const double tolerance = relaxation_speed_tolerance(c);
-  for (long s = 0; s < steps; ++s) {
+  for (long s = 0; sim.time() < duration * (1.0 - 1e-12); ++s) {
     sim.step();
     auto& p = sim.particles();
     double vmax2 = 0.0;

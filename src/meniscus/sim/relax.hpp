@@ -39,8 +39,11 @@ struct RelaxReport {
 // and a circle, ellipse, sphere or ellipsoid not filled as a lattice.
 bool relaxes_body(const Case& c, std::size_t b);
 
-// The steps of the relaxation at the run's time step (at most: it stops at the tolerance);
-// 0 where no body relaxes.
+// s: the relaxation's length, relax.capillary_times capillary times sqrt(rho R^3 / sigma) of
+// the largest relaxed body (at most: it stops at the tolerance); 0 where no body relaxes.
+double relaxation_time(const Case& c);
+
+// Its steps at the case's initial time step, for cost estimates.
 long relaxation_steps(const Case& c);
 
 // m/s: the relaxation stops once the largest speed is below this, relax.tolerance times the
