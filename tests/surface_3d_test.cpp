@@ -729,6 +729,37 @@ TEST(Surface3DFit, CollinearNeighboursAreRefused) {
   }
 }
 
+// A stencil whose points lie on the two axes of the frame (the centre of a cube's face, where
+// the neighbours sit in a symmetric cross) samples x'y' only at round-off. The quadratic fit must
+// refuse it rather than return a coefficient of round-off over round-off (f_xy = 2.5e17 on the
+// cube's face at 0.75 ms, which sent a particle to 1e8 m/s); the paraboloid, which has no x'y',
+// fits it.
+TEST(Surface3DFit, CrossStencilRefusesTheTermItDoesNotSample) {
+  const double rx = 0.32, ry = 0.297;  // the two rings of the face's stencil, in support units
+  std::vector<V3> cross = {V3::Zero()};
+  for (const auto& [r, z] : {std::pair{rx, -0.035}, std::pair{ry, -0.02}}) {
+    // Round-off off the axes, as the rotation into the frame leaves it.
+    cross.emplace_back(r, 3e-16, z);
+    cross.emplace_back(-2e-16, r, z);
+    cross.emplace_back(-r, -6e-16, z);
+    cross.emplace_back(1e-16, -r, z);
+  }
+  for (MlsDerivatives kind : {MlsDerivatives::kFull, MlsDerivatives::kDiffuse}) {
+    EXPECT_FALSE(mls_height_fit(cross, MlsBasis::kQuadratic, kind, 1e-6).ok);
+    EXPECT_FALSE(mls_height_fit(cross, MlsBasis::kQuartic, kind, 1e-6).ok);
+    const MlsFit p = mls_height_fit(cross, MlsBasis::kParaboloid, kind, 1e-6);
+    ASSERT_TRUE(p.ok);
+    EXPECT_NEAR(p.d.fxy, 0.0, 1e-12);
+    EXPECT_LT(std::abs(p.d.fxx), 10.0);
+    EXPECT_NEAR(p.d.fxx, p.d.fyy, 1e-12);
+  }
+  // A sampled cross term is kept: one point off the axes.
+  std::vector<V3> sampled = cross;
+  sampled.emplace_back(0.2, 0.2, -0.03);
+  sampled.emplace_back(-0.2, 0.2, -0.03);
+  EXPECT_TRUE(mls_height_fit(sampled, MlsBasis::kQuadratic, MlsDerivatives::kFull, 1e-6).ok);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Curvature and normals on the ball layouts (paper Figs 7-8)
 

@@ -125,10 +125,15 @@ MlsFit fit(std::span<const Vec<3>> points, MlsDerivatives kind, double min_rcond
   }
   a0.template triangularView<Eigen::StrictlyUpper>() = a0.transpose();
   // Jacobi scaling: D A D has a unit diagonal, so its condition number measures the geometry of
-  // the points rather than the units of the monomials.
+  // the points rather than the units of the monomials. A monomial the points do not sample
+  // (x'y' on a stencil whose points all lie on the two axes, a symmetric face's) has a diagonal
+  // of round-off, which the scaling would lift to 1 and the solve turn into a coefficient of
+  // 1e17: such a basis is refused, and the next, smaller one is tried. The points are in units
+  // of the support, so a sampled monomial's mean square is far above kUnsampled.
+  constexpr double kUnsampled = 1e-12;
   V scale;
   for (int k = 0; k < M; ++k) {
-    if (!(a0(k, k) > 0.0)) return out;
+    if (!(a0(k, k) > kUnsampled * a0(0, 0))) return out;
     scale[k] = 1.0 / std::sqrt(a0(k, k));
   }
   const Mm scaled = scale.asDiagonal() * a0 * scale.asDiagonal();
