@@ -31,12 +31,10 @@ void apply_method_preset(Case& c) {
     c.surface = SurfaceCaseParams{.model = c.surface.model};
     c.relax = RelaxParams{};
     // The choices the dimension decides (docs/method.md, "The method as it runs"): in 3D the
-    // packed fill's band under its held outer layer starts out of balance, shifting at 0.1
-    // feeds energy into the cube and the drops, and the measured patch reads sparse surfaces
-    // (corners, edges, flattened poles) as large patches and blows up there; in 2D the
-    // concentric rings resist mode 2 and shifting at 0.01 lets the collisions' necks tear.
+    // packed fill's band under its held outer layer starts out of balance and shifting at 0.1
+    // feeds energy into the cube and the drops; in 2D the concentric rings resist mode 2 and
+    // shifting at 0.01 lets the collisions' necks tear.
     c.discretization.shifting = c.dimension == 2 ? 0.1 : 0.01;
-    if (c.dimension == 3) c.surface.delta = "spacing";
     for (BodySpec& b : c.bodies) b.fill = c.dimension == 2 ? "packed" : "relaxed";
     return;
   }

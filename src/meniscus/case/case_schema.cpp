@@ -339,8 +339,7 @@ std::vector<KeySpec> build_schema() {
                       "(2 n . sum V_j grad W_ij, the value that balances the scheme's own "
                       "pressure push at the Laplace pressure) or patch (the interface area "
                       "each surface particle carries, measured from the spacing of the surface "
-                      "particles around it; surface_force.hpp); the method's is patch in 2D and "
-                      "spacing in 3D (docs/method.md)",
+                      "particles around it; surface_force.hpp, the method's)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.delta = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.delta; }});
   // ---- [relax]
