@@ -88,12 +88,45 @@ void expect_frequency_group(const std::vector<PaperRunSpec>& plan, const std::st
   }
 }
 
+// The resolution study runs the 2D drop files as shipped; the viscous drops change only the
+// viscosity, to the one that gives their Ohnesorge number.
+void expect_drop_studies(const std::vector<PaperRunSpec>& plan, bool with_3d) {
+  const auto res = in_group(plan, "resolution_2d");
+  ASSERT_EQ(res.size(), 2u);
+  EXPECT_EQ(res[0]->name, "resolution_2d/R_dx_16");
+  EXPECT_EQ(res[1]->name, "resolution_2d/R_dx_32");
+  EXPECT_EQ(res[0]->case_file, kCases / "oscillating_drop_2d.toml");
+  EXPECT_EQ(res[1]->case_file, kCases / "oscillating_drop_2d_3224.toml");
+  for (const PaperRunSpec* s : res) {
+    EXPECT_EQ(s->overrides.size(), 3u) << s->name;  // time.end and output only
+    EXPECT_TRUE(has_override(*s, "output.formats=[]"));
+    const Case shipped = read_case_file(s->case_file);
+    const Case run = read_case_file(s->case_file, s->overrides);
+    EXPECT_EQ(run.fluid, shipped.fluid);
+    EXPECT_NEAR(s->radius / s->spacing, s == res[0] ? 16.0 : 32.0, 1e-9);
+  }
+  const auto visc = in_group(plan, "viscous_drops");
+  ASSERT_EQ(visc.size(), with_3d ? 4u : 2u);
+  for (const PaperRunSpec* s : visc) {
+    const Case run = read_case_file(s->case_file, s->overrides);
+    const double oh = run.fluid.viscosity / std::sqrt(run.fluid.density *
+                                                      run.fluid.surface_tension * s->radius);
+    EXPECT_NEAR(oh, s->name.ends_with("0.01") ? 0.01 : 0.1, 1e-12) << s->name;
+    EXPECT_EQ(run.fluid.surface_tension, read_case_file(s->case_file).fluid.surface_tension);
+    EXPECT_EQ(s->dimension, s->name.find("/3d_") != std::string::npos ? 3 : 2) << s->name;
+    const double omega = rayleigh_frequency(s->dimension, 2, run.fluid.surface_tension,
+                                            run.fluid.density, s->radius);
+    EXPECT_NEAR(s->end_time, (s->dimension == 2 ? 2.2 : 1.5) * 2.0 * std::numbers::pi / omega,
+                1e-12 * s->end_time);
+  }
+}
+
 TEST(PaperPlan, FullModeHasEveryGroupByTheRule) {
   PaperPlanOptions o;
   o.cases_dir = kCases;
   const auto plan = plan_paper_validation(o);
   EXPECT_EQ(selected_paper_groups(o), paper_validation_groups());
-  EXPECT_EQ(plan.size(), 6u + 6u + 1u + 6u + 1u + 1u + 2u + 2u);
+  EXPECT_EQ(plan.size(), 6u + 6u + 1u + 6u + 2u + 4u + 1u + 1u + 2u + 2u);
   const std::vector<double> sigmas = {0.5, 1, 2, 3, 4, 5};
   expect_frequency_group(plan, "frequency_2d_798", "oscillating_drop_2d.toml", sigmas, 2.2);
   expect_frequency_group(plan, "frequency_2d_3224", "oscillating_drop_2d_3224.toml", sigmas, 2.2);
@@ -102,6 +135,7 @@ TEST(PaperPlan, FullModeHasEveryGroupByTheRule) {
                          1.5);
   // R = 4 mm in 2D (the ellipse has the circle's area).
   EXPECT_NEAR(in_group(plan, "frequency_2d_798").front()->radius, 4e-3, 1e-9);
+  expect_drop_studies(plan, /*with_3d=*/true);
   const std::vector<std::pair<std::string, std::string>> shapes = {
       {"square_2d", "square_drop_2d.toml"},
       {"cube_3d", "cube_drop_3d.toml"},
@@ -132,7 +166,8 @@ TEST(PaperPlan, QuickModeDropsTheFinestDriveAndCutsThe3DRuns) {
   o.cases_dir = kCases;
   o.quick = true;
   const auto plan = plan_paper_validation(o);
-  EXPECT_EQ(plan.size(), 6u + 6u + 1u + 1u + 1u + 2u + 2u);
+  EXPECT_EQ(plan.size(), 6u + 6u + 1u + 2u + 2u + 1u + 1u + 2u + 2u);
+  expect_drop_studies(plan, /*with_3d=*/false);
   EXPECT_TRUE(in_group(plan, "frequency_2d_12878").empty());
   expect_frequency_group(plan, "frequency_3d", "oscillating_drop_3d.toml", {2.5}, 1.5);
   expect_frequency_group(plan, "frequency_2d_798", "oscillating_drop_2d.toml", {0.5, 1, 2, 3, 4, 5},
@@ -588,6 +623,78 @@ TEST(PaperReport, ACompleteRunOfTheSameCaseIsReusedAndNothingElse) {
   s.overrides.back() = "time.end=0.002";
   EXPECT_FALSE(reusable_run(s, run, &why));
   EXPECT_NE(why.find("differs"), std::string::npos) << why;
+}
+
+// A completed drop run with the given fit against the exact viscous drop, for the report's
+// resolution and viscous sections.
+PaperRunResult drop_result(const std::string& group, const std::string& name, int dim,
+                           double r_over_dx, double omega_error, double damping_ratio,
+                           double equivalent_viscosity) {
+  PaperRunResult r;
+  r.spec.group = group;
+  r.spec.name = name;
+  r.spec.kind = PaperRunKind::kFrequency;
+  r.spec.dimension = dim;
+  r.spec.radius = 4e-3;
+  r.spec.spacing = 4e-3 / r_over_dx;
+  r.completed = true;
+  r.particles = 800;
+  RunAnalysis a;
+  a.omega_theory = 474.0;
+  a.omega_viscous = 473.0;
+  a.damping_rate_viscous = 2.0;
+  a.equivalent_viscosity = equivalent_viscosity;
+  a.ohnesorge = 0.01;
+  DampedFit f;
+  f.omega = a.omega_viscous * (1.0 + omega_error);
+  f.gamma = a.damping_rate_viscous * damping_ratio;
+  a.fit = f;
+  r.analysis = a;
+  return r;
+}
+
+TEST(PaperReport, ResolutionAndViscousSectionsJudgeTheirTargets) {
+  PaperValidation v;
+  v.groups = {"frequency_2d_12878", "resolution_2d", "viscous_drops"};
+  v.options.only = v.groups;
+  v.command = "meniscus validate-paper --only frequency_2d_12878,resolution_2d,viscous_drops";
+  v.date = "2026-01-01T00:00:00Z";
+  // Errors 0.8 %, 0.4 %, 0.3 %: orders 1 and 0.415; the equivalent viscosity falls.
+  v.runs.push_back(drop_result("resolution_2d", "resolution_2d/R_dx_16", 2, 16, 0.008, 20, 0.02));
+  v.runs.push_back(drop_result("resolution_2d", "resolution_2d/R_dx_32", 2, 32, -0.004, 15, 0.015));
+  v.runs.push_back(
+      drop_result("frequency_2d_12878", "frequency_2d_12878/sigma_2.5", 2, 64, 0.003, 10, 0.01));
+  v.runs.push_back(drop_result("viscous_drops", "viscous_drops/2d_Oh_0.01", 2, 32, 0.005, 1.10, 0));
+  v.runs.push_back(drop_result("viscous_drops", "viscous_drops/3d_Oh_0.1", 3, 13.7, 0.02, 1.2, 0));
+
+  const auto j = nlohmann::json::parse(paper_json(v));
+  auto status_of = [&](const std::string& check_part) {
+    for (const auto& t : j["targets"])
+      if (t["check"].get<std::string>().find(check_part) != std::string::npos)
+        return t["status"].get<std::string>() + " " + t["ours"].get<std::string>();
+    return std::string("absent");
+  };
+  EXPECT_EQ(status_of("(resolution study)"), "PASS 0.008");
+  EXPECT_EQ(status_of("observed order"), "NOT MET 1.00 / 0.42");
+  EXPECT_EQ(status_of("equivalent viscosity"), "PASS resolution study table");
+  EXPECT_EQ(status_of("damping fit / exact viscous theory, viscous_drops/2d_Oh_0.01"),
+            "PASS 1.100");
+  EXPECT_EQ(status_of("damping fit / exact viscous theory, viscous_drops/3d_Oh_0.1"),
+            "NOT MET 1.200");
+  EXPECT_EQ(status_of("omega against the exact viscous drop, viscous_drops/2d_Oh_0.01"),
+            "PASS +0.0050");
+  EXPECT_EQ(status_of("omega against the exact viscous drop, viscous_drops/3d_Oh_0.1"),
+            "NOT MET +0.0200");
+
+  const std::string md = paper_markdown(v);
+  EXPECT_NE(md.find("## Resolution study: one 2D drop at R/dx = 16, 32 and 64"), std::string::npos);
+  EXPECT_NE(md.find("| frequency_2d_12878/sigma_2.5 | 64 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Viscous drops: damping against the exact theory"), std::string::npos);
+  EXPECT_NE(md.find("| viscous_drops/3d_Oh_0.1 | 0.01 | 13.7 |"), std::string::npos) << md;
+  ASSERT_EQ(j["resolution_2d"]["rows"].size(), 3u);
+  EXPECT_NEAR(j["resolution_2d"]["rows"][1]["observed_order"].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(j["resolution_2d"]["order_status"], "NOT MET");
+  EXPECT_EQ(j["viscous_drops"][1]["damping_status"], "NOT MET");
 }
 
 }  // namespace

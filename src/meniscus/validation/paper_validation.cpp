@@ -576,6 +576,69 @@ std::string nearest_text(const PaperRunResult& r) {
   return fmt::format("{:.3f} dx", r.flying->max_nearest_distance / r.spec.spacing);
 }
 
+// The resolution study, coarse to fine: resolution_2d's runs and frequency_2d_12878's.
+std::vector<const PaperRunResult*> resolution_results(const PaperValidation& v) {
+  std::vector<const PaperRunResult*> out = runs_of(v, "resolution_2d");
+  for (const PaperRunResult* r : runs_of(v, "frequency_2d_12878")) out.push_back(r);
+  return out;
+}
+bool fitted(const PaperRunResult& r) { return r.completed && r.analysis && r.analysis->fit; }
+double viscous_error(const PaperRunResult& r) {
+  return fitted(r) ? r.analysis->rel_error_viscous() : kNaN;
+}
+double viscous_damping_ratio(const PaperRunResult& r) {
+  return fitted(r) ? r.analysis->damping_ratio_viscous() : kNaN;
+}
+double resolution_of(const PaperRunResult& r) { return r.spec.radius / r.spec.spacing; }
+// Observed order of |error| from run `coarse` to run `fine`.
+double observed_order(const PaperRunResult& coarse, const PaperRunResult& fine) {
+  const double ec = std::abs(viscous_error(coarse)), ef = std::abs(viscous_error(fine));
+  if (!(ec > 0.0) || !(ef > 0.0)) return kNaN;
+  return std::log(ec / ef) / std::log(resolution_of(fine) / resolution_of(coarse));
+}
+
+struct ResolutionVerdict {
+  double max_abs_error = kNaN;
+  std::vector<double> orders;  // between successive resolutions
+  bool error_met = false, order_met = false, viscosity_falls = false;
+};
+ResolutionVerdict resolution_verdict(const PaperValidation& v) {
+  ResolutionVerdict out;
+  const auto runs = resolution_results(v);
+  if (runs.empty()) return out;
+  bool all = true, falls = true;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const double e = std::abs(viscous_error(*runs[k]));
+    all = all && std::isfinite(e);
+    if (std::isfinite(e)) worst = std::max(worst, e);
+    if (k > 0) {
+      out.orders.push_back(observed_order(*runs[k - 1], *runs[k]));
+      const double coarse = fitted(*runs[k - 1]) ? runs[k - 1]->analysis->equivalent_viscosity
+                                                 : kNaN;
+      const double fine = fitted(*runs[k]) ? runs[k]->analysis->equivalent_viscosity : kNaN;
+      falls = falls && fine < coarse;
+    }
+  }
+  out.max_abs_error = all ? worst : kNaN;
+  out.error_met = all && worst <= kOneMethodFrequencyTolerance;
+  out.order_met = !out.orders.empty() && std::all_of(out.orders.begin(), out.orders.end(),
+                                                     [](double q) { return q >= 1.0; });
+  out.viscosity_falls = runs.size() > 1 && falls;
+  return out;
+}
+std::string orders_text(const std::vector<double>& orders) {
+  std::string out;
+  for (const double q : orders) out += (out.empty() ? "" : " / ") + num(q, "{:.2f}");
+  return out.empty() ? "-" : out;
+}
+bool damping_met(const PaperRunResult& r) {
+  return std::abs(viscous_damping_ratio(r) - 1.0) <= kViscousDampingTolerance;
+}
+bool drop_frequency_met(const PaperRunResult& r) {
+  return std::abs(viscous_error(r)) <= kOneMethodFrequencyTolerance;
+}
+
 std::vector<TargetRow> target_rows(const PaperValidation& v) {
   std::vector<TargetRow> rows;
   for (const FrequencySummary& s : frequency_summaries(v)) {
@@ -585,6 +648,27 @@ std::vector<TargetRow> target_rows(const PaperValidation& v) {
          fmt::format("<= {:g} ({})", s.target,
                      s.target_is_paper ? "paper" : "our goal; the paper has no number"),
          status_word(s.met)});
+  }
+  if (has_group(v, "resolution_2d")) {
+    const ResolutionVerdict rv = resolution_verdict(v);
+    rows.push_back({"max \\|rel. error\\| of omega against the exact viscous drop, 2D at R/dx = "
+                    "16, 32, 64 (resolution study)",
+                    num(rv.max_abs_error), fmt::format("<= {:g}", kOneMethodFrequencyTolerance),
+                    status_word(rv.error_met)});
+    rows.push_back({"observed order of that error, R/dx 16 -> 32 -> 64", orders_text(rv.orders),
+                    ">= 1 at each doubling", status_word(rv.order_met)});
+    rows.push_back({"equivalent viscosity of the damping, water's mu", "resolution study table",
+                    "falls with resolution", status_word(rv.viscosity_falls)});
+  }
+  for (const PaperRunResult* r : runs_of(v, "viscous_drops")) {
+    rows.push_back({"damping fit / exact viscous theory, " + r->spec.name,
+                    num(viscous_damping_ratio(*r), "{:.3f}"),
+                    fmt::format("within {:g} % of 1", 100.0 * kViscousDampingTolerance),
+                    status_word(damping_met(*r))});
+    rows.push_back({"omega against the exact viscous drop, " + r->spec.name,
+                    num(viscous_error(*r), "{:+.4f}"),
+                    fmt::format("within {:g} %", 100.0 * kOneMethodFrequencyTolerance),
+                    status_word(drop_frequency_met(*r))});
   }
   for (const PaperRunResult& r : v.runs) {
     if (r.spec.kind == PaperRunKind::kRelaxation) {
@@ -881,6 +965,73 @@ void md_frequency(std::string& md, const PaperValidation& v) {
         "paper's log2(0.021 / 0.0043) = {:.2f}.\n\n",
         num(frequency_convergence_order(v), "{:.2f}"), std::log2(0.021 / 0.0043));
   }
+}
+
+// Row cells shared by the resolution and viscous tables.
+std::string drop_cells(const PaperRunResult& r) {
+  const bool fit = fitted(r);
+  return fmt::format("{} | {} | {} | {} | {} | {} | {}",
+                     r.particles > 0 ? fmt::format("{}", r.particles) : "-",
+                     fit ? num(r.analysis->fit->omega, "{:.2f}") : "-",
+                     r.analysis ? num(r.analysis->omega_viscous, "{:.2f}") : "-",
+                     num(viscous_error(r), "{:+.4f}"),
+                     fit ? num(r.analysis->fit->gamma, "{:.3g}") : "-",
+                     r.analysis ? num(r.analysis->damping_rate_viscous, "{:.3g}") : "-",
+                     num(viscous_damping_ratio(r), "{:.3g}"));
+}
+
+void md_resolution(std::string& md, const PaperValidation& v) {
+  if (!has_group(v, "resolution_2d")) return;
+  const auto runs = resolution_results(v);
+  md += "## Resolution study: one 2D drop at R/dx = 16, 32 and 64\n\n";
+  md += "The shipped 2D drop (sigma 2.5 N/m, mu 1e-3 Pa s, c 20 m/s, aspect ratio 1.1) at three "
+        "spacings, each halving the last (the R/dx = 64 run is frequency_2d_12878's). The "
+        "reference is the exact linear theory of the viscous drop (docs/method.md); the observed "
+        "order is log(|e_coarse| / |e_fine|) / log 2. The equivalent viscosity is the viscosity "
+        "at which the exact theory decays as fast as the fit: at water's viscosity nearly all of "
+        "the damping is numerical, and it should fall as the resolution rises.\n\n";
+  md += "| run | R/dx | particles | omega fit (rad/s) | exact (rad/s) | rel. error | damping fit "
+        "(1/s) | exact (1/s) | fit / exact | observed order | equivalent viscosity (Pa s) | "
+        "wall (s) | status |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const PaperRunResult& r = *runs[k];
+    md += fmt::format("| {} | {:.3g} | {} | {} | {} | {} | {} |\n", r.spec.name, resolution_of(r),
+                      drop_cells(r), k > 0 ? num(observed_order(*runs[k - 1], r), "{:.2f}") : "-",
+                      fitted(r) ? num(r.analysis->equivalent_viscosity, "{:.3g}") : "-",
+                      num(r.wall_seconds, "{:.0f}"), md_cell(run_status(r)));
+  }
+  const ResolutionVerdict rv = resolution_verdict(v);
+  md += fmt::format(
+      "\n**Max |rel. error| {} against {:g}: {}; observed orders {} against at least 1: {}; "
+      "the equivalent viscosity {} with the resolution: {}.**\n\n",
+      num(rv.max_abs_error), kOneMethodFrequencyTolerance, status_word(rv.error_met),
+      orders_text(rv.orders), status_word(rv.order_met),
+      rv.viscosity_falls ? "falls" : "does not fall", status_word(rv.viscosity_falls));
+}
+
+void md_viscous(std::string& md, const PaperValidation& v) {
+  const auto runs = runs_of(v, "viscous_drops");
+  if (runs.empty()) return;
+  md += "## Viscous drops: damping against the exact theory\n\n";
+  md += fmt::format(
+      "The drop cases with the viscosity set to give an Ohnesorge number Oh = mu / sqrt(rho "
+      "sigma R) of 0.01 and 0.1 (2D at R/dx = 32, 3D at R/dx = 13.7), everything else as "
+      "shipped. Against the exact linear theory of the viscous drop (the Chandrasekhar-Reid "
+      "dispersion relation in 3D, its analogue for a cylinder in 2D; docs/method.md): the "
+      "damping within {:g} % and the frequency within {:g} %.\n\n",
+      100.0 * kViscousDampingTolerance, 100.0 * kOneMethodFrequencyTolerance);
+  md += "| run | Oh | R/dx | mu (Pa s) | particles | omega fit (rad/s) | exact (rad/s) | rel. "
+        "error | damping fit (1/s) | exact (1/s) | fit / exact | wall (s) | status |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  for (const PaperRunResult* r : runs) {
+    const bool ok = damping_met(*r) && drop_frequency_met(*r);
+    md += fmt::format("| {} | {} | {:.3g} | {} | {} | {} | {} |\n", r->spec.name,
+                      r->analysis ? num(r->analysis->ohnesorge, "{:.3g}") : "-",
+                      resolution_of(*r), r->analysis ? num(r->analysis->viscosity, "{:.4g}") : "-",
+                      drop_cells(*r), num(r->wall_seconds, "{:.0f}"),
+                      md_cell(r->completed ? status_word(ok) : run_status(*r)));
+  }
+  md += "\n";
 }
 
 void md_speeds(std::string& md, const PaperRunResult& r, const char* figures) {
@@ -1214,7 +1365,8 @@ J run_json(const PaperRunResult& r) {
 const std::vector<std::string>& paper_validation_groups() {
   static const std::vector<std::string> groups = {
       "frequency_2d_798", "frequency_2d_3224", "frequency_2d_12878", "frequency_3d",
-      "square_2d",        "cube_3d",           "collisions_2d",      "collisions_3d"};
+      "resolution_2d",    "viscous_drops",     "square_2d",          "cube_3d",
+      "collisions_2d",    "collisions_3d"};
   return groups;
 }
 
@@ -1245,29 +1397,81 @@ std::vector<std::string> selected_paper_groups(const PaperPlanOptions& o) {
   return out;
 }
 
+namespace {
+
+// A mode-2 drop run of `file` with the fluid changed by `fluid` (KEY=VALUE), lasting the
+// dimension's number of Rayleigh periods at its surface tension, with no frames.
+PaperRunSpec drop_run(const PaperPlanOptions& o, const std::string& group, std::string name,
+                      const fs::path& file, std::vector<std::string> fluid) {
+  const Case c = read_case_file(file, fluid);
+  PaperRunSpec s;
+  s.group = group;
+  s.name = std::move(name);
+  s.kind = PaperRunKind::kFrequency;
+  s.case_file = file;
+  s.radius = shape_radius(c);
+  s.case_end_time = read_case_file(file).time.end;
+  const double omega =
+      rayleigh_frequency(c.dimension, 2, c.fluid.surface_tension, c.fluid.density, s.radius);
+  s.rayleigh_period = 2.0 * std::numbers::pi / omega;
+  const double end = (c.dimension == 2 ? o.periods_2d : o.periods_3d) * s.rayleigh_period;
+  s.overrides = std::move(fluid);
+  for (std::string extra : {"time.end=" + value_text(end), std::string("output.formats=[]"),
+                            "output.every=" + value_text(end)}) {
+    s.overrides.push_back(std::move(extra));
+  }
+  fill_cost(s);
+  return s;
+}
+
+}  // namespace
+
+const std::vector<ResolutionRun>& resolution_runs() {
+  static const std::vector<ResolutionRun> runs = {
+      {"resolution_2d/R_dx_16", "oscillating_drop_2d.toml"},
+      {"resolution_2d/R_dx_32", "oscillating_drop_2d_3224.toml"},
+  };
+  return runs;
+}
+
+const std::vector<ViscousRun>& viscous_runs() {
+  static const std::vector<ViscousRun> runs = {
+      {"viscous_drops/2d_Oh_0.01", "oscillating_drop_2d_3224.toml", 0.01},
+      {"viscous_drops/2d_Oh_0.1", "oscillating_drop_2d_3224.toml", 0.1},
+      {"viscous_drops/3d_Oh_0.01", "oscillating_drop_3d.toml", 0.01},
+      {"viscous_drops/3d_Oh_0.1", "oscillating_drop_3d.toml", 0.1},
+  };
+  return runs;
+}
+
 std::vector<PaperRunSpec> plan_paper_validation(const PaperPlanOptions& o) {
   std::vector<PaperRunSpec> plan;
   for (const std::string& group : selected_paper_groups(o)) {
     if (const FrequencyGroup* g = frequency_group(group)) {
       const fs::path file = require_case_file(o.cases_dir, g->case_file);
-      const Case base = read_case_file(file);
-      const double radius = shape_radius(base);
-      const int dim = base.dimension;
       for (const double sigma : o.quick ? g->sigmas_quick : g->sigmas_full) {
-        PaperRunSpec s;
-        s.group = group;
-        s.name = fmt::format("{}/sigma_{}", group, value_text(sigma));
-        s.kind = PaperRunKind::kFrequency;
-        s.case_file = file;
-        s.radius = radius;
-        s.case_end_time = base.time.end;
-        const double omega = rayleigh_frequency(dim, 2, sigma, base.fluid.density, radius);
-        s.rayleigh_period = 2.0 * std::numbers::pi / omega;
-        const double end = (dim == 2 ? o.periods_2d : o.periods_3d) * s.rayleigh_period;
-        s.overrides = {"fluid.surface_tension=" + value_text(sigma), "time.end=" + value_text(end),
-                       "output.formats=[]", "output.every=" + value_text(end)};
-        fill_cost(s);
-        plan.push_back(std::move(s));
+        plan.push_back(drop_run(o, group, fmt::format("{}/sigma_{}", group, value_text(sigma)),
+                                file, {"fluid.surface_tension=" + value_text(sigma)}));
+      }
+      continue;
+    }
+    if (group == "resolution_2d") {
+      // The case files as shipped: the same drop at R/dx = 16 and 32 (64 is frequency_2d_12878's).
+      for (const ResolutionRun& run : resolution_runs()) {
+        plan.push_back(drop_run(o, group, run.name,
+                                require_case_file(o.cases_dir, run.case_file), {}));
+      }
+      continue;
+    }
+    if (group == "viscous_drops") {
+      for (const ViscousRun& run : viscous_runs()) {
+        const fs::path file = require_case_file(o.cases_dir, run.case_file);
+        const Case c = read_case_file(file);
+        if (o.quick && c.dimension == 3) continue;
+        // Oh = mu / sqrt(rho sigma R): the viscosity that gives the run's Oh.
+        const double mu =
+            run.ohnesorge * std::sqrt(c.fluid.density * c.fluid.surface_tension * shape_radius(c));
+        plan.push_back(drop_run(o, group, run.name, file, {"fluid.viscosity=" + value_text(mu)}));
       }
       continue;
     }
@@ -1555,9 +1759,10 @@ std::string paper_markdown(const PaperValidation& v) {
   md += fmt::format(
       "Written by `{}` on {} (meniscus {}, revision {}, {} build). {} runs ({} reused from an "
       "earlier invocation, {} failed) in `{}`, at most {} at a time; the whole command took "
-      "{:.0f} s ({:.2f} h). Every number here is also in `dynamics.json`. Method: Zhang 2010 "
-      "with the choices recorded in each case file's header; reading notes in "
-      "`../shared/reference/NOTES.md`.\n\n",
+      "{:.0f} s ({:.2f} h). Every number here is also in `dynamics.json`. Method: the "
+      "program's defaults, the same for every run (docs/method.md); the case files carry the "
+      "physics, geometry, resolution, end time and output only, and a run's overrides are "
+      "those of its group (surface tension, viscosity, end time, output).\n\n",
       v.command, v.date, kVersion, kGitRevision, kBuildType, v.runs.size(), reused, failed,
       v.runs_dir.generic_string(), v.jobs, v.total_seconds, v.total_seconds / 3600.0);
   if (revisions.size() > 1 || (revisions.size() == 1 && *revisions.begin() != kGitRevision)) {
@@ -1594,6 +1799,8 @@ std::string paper_markdown(const PaperValidation& v) {
   if (any_2d || any_3d) {
     md += "![relative frequency error against sigma](dynamics/frequency_error.png)\n\n";
   }
+  md_resolution(md, v);
+  md_viscous(md, v);
   md_relaxation(md, v);
   md_collisions(md, v);
   if (find_run(v, "collision_head_on_2d") || find_run(v, "collision_head_on_3d")) {
@@ -1659,6 +1866,41 @@ std::string paper_json(const PaperValidation& v) {
                          {"rows", runs}});
   }
   j["frequency"] = frequency;
+  if (has_group(v, "resolution_2d")) {
+    const auto res = resolution_results(v);
+    J rows = J::array();
+    for (std::size_t k = 0; k < res.size(); ++k) {
+      const PaperRunResult& r = *res[k];
+      rows.push_back({{"name", r.spec.name},
+                      {"r_over_dx", resolution_of(r)},
+                      {"particles", r.particles},
+                      {"rel_error_viscous", jnum(viscous_error(r))},
+                      {"observed_order", k > 0 ? jnum(observed_order(*res[k - 1], r)) : J()},
+                      {"damping_ratio_viscous", jnum(viscous_damping_ratio(r))},
+                      {"equivalent_viscosity",
+                       fitted(r) ? jnum(r.analysis->equivalent_viscosity) : J()}});
+    }
+    const ResolutionVerdict rv = resolution_verdict(v);
+    j["resolution_2d"] = {{"rows", rows},
+                          {"max_abs_rel_error_viscous", jnum(rv.max_abs_error)},
+                          {"error_status", status_word(rv.error_met)},
+                          {"order_status", status_word(rv.order_met)},
+                          {"equivalent_viscosity_status", status_word(rv.viscosity_falls)}};
+  }
+  if (has_group(v, "viscous_drops")) {
+    J rows = J::array();
+    for (const PaperRunResult* r : runs_of(v, "viscous_drops")) {
+      rows.push_back({{"name", r->spec.name},
+                      {"dimension", r->spec.dimension},
+                      {"ohnesorge", r->analysis ? jnum(r->analysis->ohnesorge) : J()},
+                      {"r_over_dx", resolution_of(*r)},
+                      {"rel_error_viscous", jnum(viscous_error(*r))},
+                      {"damping_ratio_viscous", jnum(viscous_damping_ratio(*r))},
+                      {"damping_status", status_word(damping_met(*r))},
+                      {"frequency_status", status_word(drop_frequency_met(*r))}});
+    }
+    j["viscous_drops"] = rows;
+  }
   j["convergence_order_798_3224"] = jnum(frequency_convergence_order(v));
   j["paper_convergence_order_798_3224"] = std::log2(0.021 / 0.0043);
   J targets = J::array();

@@ -29,8 +29,32 @@
 namespace meniscus {
 
 // The groups of runs, in report order: frequency_2d_798, frequency_2d_3224, frequency_2d_12878,
-// frequency_3d, square_2d, cube_3d, collisions_2d, collisions_3d.
+// frequency_3d, resolution_2d, viscous_drops, square_2d, cube_3d, collisions_2d, collisions_3d.
 const std::vector<std::string>& paper_validation_groups();
+
+// resolution_2d: the 2D drop case files as shipped (sigma 2.5, water's viscosity) at R/dx = 16
+// and 32; the report adds frequency_2d_12878's run for R/dx = 64. The error against the exact
+// viscous drop and its observed order between resolutions, and the damping beyond the viscous
+// theory as an equivalent viscosity.
+struct ResolutionRun {
+  const char* name;
+  const char* case_file;
+};
+const std::vector<ResolutionRun>& resolution_runs();
+
+// viscous_drops: the drop cases with the viscosity that gives an Ohnesorge number
+// Oh = mu / sqrt(rho sigma R) of 0.01 and 0.1, in 2D at R/dx = 32 and in 3D at R/dx = 13.7
+// (quick mode: 2D only); frequency and damping against the exact linear theory.
+struct ViscousRun {
+  const char* name;
+  const char* case_file;
+  double ohnesorge;
+};
+const std::vector<ViscousRun>& viscous_runs();
+// The targets of the one method (docs/method.md): damping |fit / exact - 1| at Oh 0.01 to 0.1,
+// and the frequency |omega / exact - 1| of every drop.
+inline constexpr double kViscousDampingTolerance = 0.15;
+inline constexpr double kOneMethodFrequencyTolerance = 0.01;
 
 // Throughputs behind the time estimates: particle-steps per second on one core of the machine
 // the report was developed on, with surface tension on, two runs at a time. Measured over the
