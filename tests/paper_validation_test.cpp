@@ -697,5 +697,32 @@ TEST(PaperReport, ResolutionAndViscousSectionsJudgeTheirTargets) {
   EXPECT_EQ(j["viscous_drops"][1]["damping_status"], "NOT MET");
 }
 
+// The energy budget row names the run whose total energy rose most and counts those above 1 %.
+TEST(PaperReport, EnergyBudgetNamesTheLargestRise) {
+  PaperValidation v;
+  v.groups = {"resolution_2d", "viscous_drops"};
+  v.runs.push_back(drop_result("resolution_2d", "resolution_2d/R_dx_16", 2, 16, 0.0, 1, 0));
+  v.runs.push_back(drop_result("viscous_drops", "viscous_drops/2d_Oh_0.1", 2, 32, 0.0, 1, 0));
+  v.runs[0].analysis->max_energy_rise = 0.004;
+  v.runs[1].analysis->max_energy_rise = 0.025;
+  v.runs[1].analysis->max_energy_rise_time = 1e-3;
+  const auto j = nlohmann::json::parse(paper_json(v));
+  bool found = false;
+  for (const auto& t : j["targets"]) {
+    if (t["check"].get<std::string>().find("energy budget") == std::string::npos) continue;
+    found = true;
+    EXPECT_EQ(t["ours"], "2.5 % (viscous_drops/2d_Oh_0.1; 1 of 2 runs above)");
+    EXPECT_EQ(t["status"], "NOT MET");
+  }
+  EXPECT_TRUE(found);
+  v.runs[1].analysis->max_energy_rise = 0.009;
+  for (const auto& t : nlohmann::json::parse(paper_json(v))["targets"])
+    if (t["check"].get<std::string>().find("energy budget") != std::string::npos)
+      EXPECT_EQ(t["status"], "PASS");
+  const std::string md = paper_markdown(v);
+  EXPECT_NE(md.find("## Energy budget"), std::string::npos);
+  EXPECT_NE(md.find("| viscous_drops/2d_Oh_0.1 | 0.9 % | 1 |"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace meniscus

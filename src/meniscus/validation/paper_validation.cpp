@@ -184,7 +184,8 @@ const ShapeRun* shape_run(const std::string& name) {
 
 constexpr double kAspectTolerance = 0.02;     // square, cube: final aspect within 2 % of 1
 constexpr double kVolumeDriftTarget = 0.01;   // collisions
-constexpr double kAngularDriftTarget = 0.01;  // off-center collisions, of |L0|
+// Off-centre collisions, of |L0|: the method's target (docs/method.md); the paper gives none.
+constexpr double kAngularDriftTarget = 0.001;
 constexpr double kFlyingRadius = 2.0;         // in dx
 constexpr int kCollisionStripPanels = 6;
 
@@ -638,6 +639,18 @@ bool damping_met(const PaperRunResult& r) {
 bool drop_frequency_met(const PaperRunResult& r) {
   return std::abs(viscous_error(r)) <= kOneMethodFrequencyTolerance;
 }
+double energy_rise(const PaperRunResult& r) {
+  return r.analysis ? r.analysis->max_energy_rise : kNaN;
+}
+// The run with the largest total-energy rise (nullptr when no run has an energy record).
+const PaperRunResult* largest_energy_rise(const PaperValidation& v) {
+  const PaperRunResult* worst = nullptr;
+  for (const PaperRunResult& r : v.runs) {
+    if (std::isfinite(energy_rise(r)) && (!worst || energy_rise(r) > energy_rise(*worst)))
+      worst = &r;
+  }
+  return worst;
+}
 
 std::vector<TargetRow> target_rows(const PaperValidation& v) {
   std::vector<TargetRow> rows;
@@ -648,6 +661,15 @@ std::vector<TargetRow> target_rows(const PaperValidation& v) {
          fmt::format("<= {:g} ({})", s.target,
                      s.target_is_paper ? "paper" : "our goal; the paper has no number"),
          status_word(s.met)});
+  }
+  if (const PaperRunResult* worst = largest_energy_rise(v)) {
+    std::size_t over = 0;
+    for (const PaperRunResult& r : v.runs) over += energy_rise(r) > kEnergyRiseTolerance;
+    rows.push_back({"largest rise of the total energy over every run, by KE0 + SE0 (energy budget)",
+                    fmt::format("{} ({}; {} of {} runs above)", percent(energy_rise(*worst)),
+                                worst->spec.name, over, v.runs.size()),
+                    fmt::format("<= {:g} %", 100.0 * kEnergyRiseTolerance),
+                    status_word(over == 0 && energy_rise(*worst) <= kEnergyRiseTolerance)});
   }
   if (has_group(v, "resolution_2d")) {
     const ResolutionVerdict rv = resolution_verdict(v);
@@ -689,7 +711,7 @@ std::vector<TargetRow> target_rows(const PaperValidation& v) {
       if (off_center(r)) {
         rows.push_back({"angular momentum drift / \\|L0\\|, " + r.spec.name,
                         r.analysis ? percent(r.analysis->angular_momentum_drift_relative) : "-",
-                        "<= 1 %", angular_status(r)});
+                        fmt::format("<= {:g} %", 100.0 * kAngularDriftTarget), angular_status(r)});
       }
       rows.push_back({"particles flying off (last frame), " + r.spec.name, flying_text(r),
                       fmt::format("0 farther than {:g} dx from all others", kFlyingRadius),
@@ -1034,6 +1056,27 @@ void md_viscous(std::string& md, const PaperValidation& v) {
   md += "\n";
 }
 
+void md_energy_budget(std::string& md, const PaperValidation& v) {
+  if (!largest_energy_rise(v)) return;
+  md += "## Energy budget\n\n";
+  md += fmt::format(
+      "Each run's total energy E = kinetic + compression + sigma times the measured interface "
+      "area - the viscous work done so far (diagnostics.csv; docs/method.md): E may only fall, "
+      "by the viscous dissipation. \"Largest rise\" is max (E - E0) over the record by the "
+      "initial kinetic plus surface energy, the target at most {:g} %; \"viscous share\" is the "
+      "part of the energy lost by the end that the viscous term dissipated (1: all of it).\n\n"
+      "| run | largest rise | at (ms) | viscous share | status |\n|---|---:|---:|---:|---|\n",
+      100.0 * kEnergyRiseTolerance);
+  for (const PaperRunResult& r : v.runs) {
+    if (!r.analysis) continue;
+    md += fmt::format("| {} | {} | {} | {} | {} |\n", r.spec.name, percent(energy_rise(r)),
+                      num(1e3 * r.analysis->max_energy_rise_time, "{:.3g}"),
+                      num(r.analysis->viscous_share, "{:.3g}"),
+                      status_word(energy_rise(r) <= kEnergyRiseTolerance));
+  }
+  md += "\n";
+}
+
 void md_speeds(std::string& md, const PaperRunResult& r, const char* figures) {
   if (r.speeds.empty()) return;
   md += fmt::format(
@@ -1208,8 +1251,9 @@ void md_collisions(std::string& md, const PaperValidation& v) {
     md += fmt::format("| linear momentum drift / (M0 max speed) | {} | - | - | |\n",
                       a ? num(a->momentum_drift_relative, "{:.3e}") : "-");
     if (off_center(r)) {
-      md += fmt::format("| angular momentum drift / \\|L0\\| | {} | - | <= 1 % | {} |\n",
-                        a ? percent(a->angular_momentum_drift_relative) : "-", angular_status(r));
+      md += fmt::format("| angular momentum drift / \\|L0\\| | {} | - | <= {:g} % | {} |\n",
+                        a ? percent(a->angular_momentum_drift_relative) : "-",
+                        100.0 * kAngularDriftTarget, angular_status(r));
     }
     md_flying_rows(md, r);
     md_energy_rows(md, r);
@@ -1803,6 +1847,7 @@ std::string paper_markdown(const PaperValidation& v) {
   md_viscous(md, v);
   md_relaxation(md, v);
   md_collisions(md, v);
+  md_energy_budget(md, v);
   if (find_run(v, "collision_head_on_2d") || find_run(v, "collision_head_on_3d")) {
     md += "![aspect ratio of the head-on collisions](dynamics/collision_aspect_ratio.png)\n\n"
           "Until the drops have merged, largest / smallest extent is that of the pair side by "

@@ -55,6 +55,9 @@ const std::vector<ViscousRun>& viscous_runs();
 // and the frequency |omega / exact - 1| of every drop.
 inline constexpr double kViscousDampingTolerance = 0.15;
 inline constexpr double kOneMethodFrequencyTolerance = 0.01;
+// The energy budget: no run's total energy may rise by more than this share of its initial
+// kinetic plus surface energy.
+inline constexpr double kEnergyRiseTolerance = 0.01;
 
 // Throughputs behind the time estimates: particle-steps per second on one core of the machine
 // the report was developed on, with surface tension on, two runs at a time. Measured over the
