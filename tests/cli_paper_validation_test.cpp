@@ -81,7 +81,9 @@ TEST(CliValidatePaper, SixRunsOfATinyDropThenReused) {
   EXPECT_TRUE(fs::exists(f.out / "dynamics" / "frequency_2d.png"));
   EXPECT_TRUE(fs::exists(f.out / "dynamics" / "frequency_error.png"));
   const std::string md = read_all(f.out / "dynamics.md");
-  EXPECT_EQ(count_of(md, "| frequency_2d_798/sigma_"), 6u) << md;
+  // Each run has a row in the runs table and one in the energy budget.
+  EXPECT_EQ(count_of(md, "| frequency_2d_798/sigma_"), 12u) << md;
+  EXPECT_NE(md.find("## Energy budget"), std::string::npos);
   EXPECT_NE(md.find("--only"), std::string::npos);
   EXPECT_NE(md.find("Quick mode"), std::string::npos);
   const auto j = nlohmann::json::parse(read_all(f.out / "dynamics.json"));
