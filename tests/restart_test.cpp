@@ -186,8 +186,8 @@ TEST_F(Restart, ResumedRunIsBitwiseTheUninterruptedOne2d) {
 }
 
 TEST_F(Restart, ResumedRunIsBitwiseTheUninterruptedOne3dWithSurfaceTension) {
-  // The 3D drop of Fig 11 at twice its spacing (packed fill, continuity density, delta-SPH,
-  // the measured patch, the interface offset), 40 steps.
+  // The 3D drop of Fig 11 at twice its spacing with the method's defaults (shells, continuity
+  // density with delta-SPH, the measured patch, shifting), 40 steps.
   const std::string c3 = shell_quote(std::string(MENISCUS_SOURCE_DIR) + "/cases/oscillating_drop_3d.toml") +
                          " --threads 2 -q --set discretization.spacing=5e-4 --set relax.packing_sweeps=60"
                          " --set output.every=2.5e-5 --set 'output.formats=[\"vtu\"]' --set time.max_steps=40";
