@@ -716,9 +716,12 @@ TEST(PaperReport, EnergyBudgetNamesTheLargestRise) {
   }
   EXPECT_TRUE(found);
   v.runs[1].analysis->max_energy_rise = 0.009;
-  for (const auto& t : nlohmann::json::parse(paper_json(v))["targets"])
-    if (t["check"].get<std::string>().find("energy budget") != std::string::npos)
+  const auto below = nlohmann::json::parse(paper_json(v));
+  for (const auto& t : below["targets"]) {
+    if (t["check"].get<std::string>().find("energy budget") != std::string::npos) {
       EXPECT_EQ(t["status"], "PASS");
+    }
+  }
   const std::string md = paper_markdown(v);
   EXPECT_NE(md.find("## Energy budget"), std::string::npos);
   EXPECT_NE(md.find("| viscous_drops/2d_Oh_0.1 | 0.9 % | 1 |"), std::string::npos) << md;
