@@ -504,14 +504,11 @@ std::string frequency_label(const FrequencyGroup& g,
                      1e3 * s.spacing, r_dx, g.paper_particles);
 }
 
-double fitted_omega(const PaperRunResult& r) {
-  return r.completed && r.analysis && r.analysis->fit ? r.analysis->fit->omega : kNaN;
-}
-double fitted_error(const PaperRunResult& r) {
-  return r.completed && r.analysis && r.analysis->fit ? r.analysis->rel_error() : kNaN;
-}
+bool fitted(const PaperRunResult& r) { return r.completed && r.analysis && r.analysis->fit; }
+double fitted_omega(const PaperRunResult& r) { return fitted(r) ? r.analysis->fit->omega : kNaN; }
+double fitted_error(const PaperRunResult& r) { return fitted(r) ? r.analysis->rel_error() : kNaN; }
 double fitted_error_inviscid(const PaperRunResult& r) {
-  return r.completed && r.analysis && r.analysis->fit ? r.analysis->rel_error_inviscid() : kNaN;
+  return fitted(r) ? r.analysis->rel_error_inviscid() : kNaN;
 }
 
 // Aspect ratio target of the square and the cube: final within 2 % of 1.
@@ -583,7 +580,6 @@ std::vector<const PaperRunResult*> resolution_results(const PaperValidation& v) 
   for (const PaperRunResult* r : runs_of(v, "frequency_2d_12878")) out.push_back(r);
   return out;
 }
-bool fitted(const PaperRunResult& r) { return r.completed && r.analysis && r.analysis->fit; }
 double viscous_error(const PaperRunResult& r) {
   return fitted(r) ? r.analysis->rel_error_viscous() : kNaN;
 }
@@ -598,13 +594,13 @@ double observed_order(const PaperRunResult& coarse, const PaperRunResult& fine) 
   return std::log(ec / ef) / std::log(resolution_of(fine) / resolution_of(coarse));
 }
 
-struct ResolutionVerdict {
+struct ResolutionSummary {
   double max_abs_error = kNaN;
   std::vector<double> orders;  // between successive resolutions
   bool error_met = false, order_met = false, viscosity_falls = false;
 };
-ResolutionVerdict resolution_verdict(const PaperValidation& v) {
-  ResolutionVerdict out;
+ResolutionSummary resolution_summary(const PaperValidation& v) {
+  ResolutionSummary out;
   const auto runs = resolution_results(v);
   if (runs.empty()) return out;
   bool all = true, falls = true;
@@ -672,7 +668,7 @@ std::vector<TargetRow> target_rows(const PaperValidation& v) {
                     status_word(over == 0 && energy_rise(*worst) <= kEnergyRiseTolerance)});
   }
   if (has_group(v, "resolution_2d")) {
-    const ResolutionVerdict rv = resolution_verdict(v);
+    const ResolutionSummary rv = resolution_summary(v);
     rows.push_back({"max \\|rel. error\\| of omega against the exact viscous drop, 2D at R/dx = "
                     "16, 32, 64 (resolution study)",
                     num(rv.max_abs_error), fmt::format("<= {:g}", kOneMethodFrequencyTolerance),
@@ -935,7 +931,7 @@ void md_frequency(std::string& md, const PaperValidation& v) {
         "fit / exact | periods | particles | wall (s) | status |\n";
     md += "|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const PaperRunResult* r : runs) {
-      const bool fit = r->completed && r->analysis && r->analysis->fit;
+      const bool fit = fitted(*r);
       const DampedFit* f = fit ? &*r->analysis->fit : nullptr;
       std::string status = run_status(*r);
       if (r->completed && !fit) {
@@ -1022,7 +1018,7 @@ void md_resolution(std::string& md, const PaperValidation& v) {
                       fitted(r) ? num(r.analysis->equivalent_viscosity, "{:.3g}") : "-",
                       num(r.wall_seconds, "{:.0f}"), md_cell(run_status(r)));
   }
-  const ResolutionVerdict rv = resolution_verdict(v);
+  const ResolutionSummary rv = resolution_summary(v);
   md += fmt::format(
       "\n**Max |rel. error| {} against {:g}: {}; observed orders {} against at least 1: {}; "
       "the equivalent viscosity {} with the resolution: {}.**\n\n",
@@ -1454,7 +1450,7 @@ PaperRunSpec drop_run(const PaperPlanOptions& o, const std::string& group, std::
   s.kind = PaperRunKind::kFrequency;
   s.case_file = file;
   s.radius = shape_radius(c);
-  s.case_end_time = read_case_file(file).time.end;
+  s.case_end_time = c.time.end;  // `fluid` changes no time key
   const double omega =
       rayleigh_frequency(c.dimension, 2, c.fluid.surface_tension, c.fluid.density, s.radius);
   s.rayleigh_period = 2.0 * std::numbers::pi / omega;
@@ -1878,7 +1874,7 @@ std::string paper_json(const PaperValidation& v) {
   for (const FrequencySummary& s : frequency_summaries(v)) {
     J runs = J::array();
     for (const PaperRunResult* r : runs_of(v, s.group)) {
-      const bool fit = r->completed && r->analysis && r->analysis->fit;
+      const bool fit = fitted(*r);
       runs.push_back(
           {{"name", r->spec.name},
            {"surface_tension", r->spec.surface_tension},
@@ -1925,7 +1921,7 @@ std::string paper_json(const PaperValidation& v) {
                       {"equivalent_viscosity",
                        fitted(r) ? jnum(r.analysis->equivalent_viscosity) : J()}});
     }
-    const ResolutionVerdict rv = resolution_verdict(v);
+    const ResolutionSummary rv = resolution_summary(v);
     j["resolution_2d"] = {{"rows", rows},
                           {"max_abs_rel_error_viscous", jnum(rv.max_abs_error)},
                           {"error_status", status_word(rv.error_met)},
