@@ -337,7 +337,8 @@ std::vector<KeySpec> build_schema() {
        .choices = {"spacing", "kernel", "patch"},
        .description = "surface delta function of Eq 7: spacing (1/dx, the paper's), kernel "
                       "(2 n . sum V_j grad W_ij, the value that balances the scheme's own "
-                      "pressure push at the Laplace pressure) or patch (the interface area "
+                      "pressure push at the Laplace pressure; it feeds a drop's oscillation, "
+                      "docs/validation.md) or patch (the interface area "
                       "each surface particle carries, measured from the spacing of the surface "
                       "particles around it; surface_force.hpp, the method's)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.delta = as_string(v); },

@@ -40,7 +40,9 @@ void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellLis
       const Vec<Dim> x_ij = store.position[i] - store.position[j];
       grad += (store.volume[j] * kernel.derivative_over_r(x_ij.norm())) * x_ij;
     }
-    const double delta = std::max(0.0, 2.0 * store.normal[i].dot(grad));
+    // grad_i W_ij points from i toward j, so on a surface particle the sum points inward,
+    // against the outward normal.
+    const double delta = std::max(0.0, -2.0 * store.normal[i].dot(grad));
     store.body_force[i] =
         (-surface_tension * delta * store.curvature[i]) * store.normal[i];
   }
