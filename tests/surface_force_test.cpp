@@ -84,35 +84,6 @@ TEST(SurfaceForce, ClosedSphereSumsToEightPiR) {
   }
 }
 
-TEST(SurfaceForce, KernelDeltaBalancesThePressurePushAtTheLaplacePressure2d) {
-  // delta = "kernel" is 2 n . sum_j V_j grad_i W_ij with the sign that makes it the delta Eq 3
-  // implies: in fluid at a uniform pressure P, the symmetric pressure term pushes surface
-  // particle i outward by -sum_j m_j (P / rho_i^2 + P / rho_j^2) grad_i W_ij, and Eq 7 with this
-  // delta pulls it inward by sigma kappa_i delta_i / rho_i, the same push at P = sigma kappa_i.
-  // The pressure push is summed here pair by pair from Eq 3, apart from the code under test.
-  Case c = drop_case(2, 4.0e-3);
-  c.surface.delta = "kernel";
-  Simulation<2> sim(c, fill_bodies<2>(c));
-  const auto& p = sim.particles();
-  const CubicSpline<2> w(c.discretization.smoothing_ratio * c.discretization.spacing);
-  std::size_t surface = 0;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    if (!p.surface[i]) continue;
-    ++surface;
-    Vec<2> push = Vec<2>::Zero();  // per unit pressure
-    for (std::size_t j = 0; j < p.owned; ++j) {
-      const double rho_i = p.density[i], rho_j = p.density[j];
-      push -= p.mass[j] * (1.0 / (rho_i * rho_i) + 1.0 / (rho_j * rho_j)) *
-              w.gradient(p.position[i] - p.position[j]);
-    }
-    const double pull = -p.body_force[i].dot(p.normal[i]) / p.density[i] /
-                        (2.5 * p.curvature[i]);
-    EXPECT_GT(pull, 0.0) << i;
-    EXPECT_NEAR(pull, push.dot(p.normal[i]), 0.02 * push.dot(p.normal[i])) << i;
-  }
-  EXPECT_GT(surface, 80u);
-}
-
 // A ring of `n` surface particles on a circle of radius R, exact curvature and normals.
 ParticleStore<2> ring_of(int n, double radius, double h) {
   ParticleStore<2> ring;

@@ -56,7 +56,7 @@ struct SurfaceCaseParams {
   std::string reconstruction = "least_squares";  // least_squares | paper | high_order
   std::string momentum_correction = "per_piece_angular";  // | per_piece | none
   std::string delta = "patch";  // patch | spacing (1/dx, Eq 7) | kernel
-  std::string frame = "guarded";  // 3D fit frame: guarded | paper (z' from O', Eq 24) | surface_plane
+  std::string frame = "guarded";  // 3D fit frame: guarded | paper (z' from O', Eq 24)
   friend bool operator==(const SurfaceCaseParams&, const SurfaceCaseParams&) = default;
 };
 

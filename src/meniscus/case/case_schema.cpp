@@ -304,12 +304,12 @@ std::vector<KeySpec> build_schema() {
        .type = T::kString,
        .presence = P::kDefault,
        .default_value = std::string(SurfaceCaseParams{}.frame),
-       .choices = {"paper", "surface_plane", "guarded"},
+       .choices = {"paper", "guarded"},
        .description = "3D: the local frame of the MLS fit. paper: z' from O', the centroid of the "
-                      "neighbours, to the particle (Eq 24); surface_plane: z' normal to the plane "
-                      "of least squares through the particle's surface neighbours of the same "
-                      "face, on the particle's side; guarded: the paper's, except where z' is more "
-                      "than 45 degrees from that plane's normal, which is then used. Where the "
+                      "neighbours, to the particle (Eq 24); guarded: the paper's, except where z' "
+                      "is more than 45 degrees from the normal of the plane of least squares "
+                      "through the particle's surface neighbours of the same face, which is then "
+                      "used (on the particle's side). Where the "
                       "neighbours around a surface particle are lopsided (a pole flattened in a "
                       "collision), O' lies beside it, z' nearly in the surface, and the paper "
                       "frame's fit gave curvatures of 100/dx (docs/validation.md)",
@@ -334,13 +334,11 @@ std::vector<KeySpec> build_schema() {
        .type = T::kString,
        .presence = P::kDefault,
        .default_value = std::string(SurfaceCaseParams{}.delta),
-       .choices = {"spacing", "kernel", "patch"},
-       .description = "surface delta function of Eq 7: spacing (1/dx, the paper's), kernel "
-                      "(2 n . sum V_j grad W_ij, the value that balances the scheme's own "
-                      "pressure push at the Laplace pressure; it feeds a drop's oscillation, "
-                      "docs/validation.md) or patch (the interface area "
-                      "each surface particle carries, measured from the spacing of the surface "
-                      "particles around it; surface_force.hpp, the method's)",
+       .choices = {"spacing", "patch"},
+       .description = "surface delta function of Eq 7: spacing (1/dx, the paper's) or patch "
+                      "(the interface area each surface particle carries, measured from the "
+                      "spacing of the surface particles around it; surface_force.hpp, the "
+                      "method's)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.delta = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.delta; }});
   // ---- [relax]

@@ -25,29 +25,6 @@ void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, do
   }
 }
 
-template <int Dim>
-void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                        const CubicSpline<Dim>& kernel, double surface_tension) {
-  const std::size_t owned = store.owned;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < owned; ++i) {
-    if (!store.surface[i]) {
-      store.body_force[i] = Vec<Dim>::Zero();
-      continue;
-    }
-    Vec<Dim> grad = Vec<Dim>::Zero();
-    for (const std::uint32_t j : cells.neighbours(i)) {
-      const Vec<Dim> x_ij = store.position[i] - store.position[j];
-      grad += (store.volume[j] * kernel.derivative_over_r(x_ij.norm())) * x_ij;
-    }
-    // grad_i W_ij points from i toward j, so on a surface particle the sum points inward,
-    // against the outward normal.
-    const double delta = std::max(0.0, -2.0 * store.normal[i].dot(grad));
-    store.body_force[i] =
-        (-surface_tension * delta * store.curvature[i]) * store.normal[i];
-  }
-}
-
 namespace {
 
 // The surface-particle number density sum_j W_{dim-1}(r_ij) of a regular arrangement of spacing
@@ -199,10 +176,6 @@ double remove_net_surface_torque(ParticleStore<Dim>& store, const ConnectedPiece
 
 template void surface_tension_force<2>(ParticleStore<2>&, double, double);
 template void surface_tension_force<3>(ParticleStore<3>&, double, double);
-template void surface_tension_force_kernel_delta<2>(ParticleStore<2>&, const CellList<2>&,
-                                                    const CubicSpline<2>&, double);
-template void surface_tension_force_kernel_delta<3>(ParticleStore<3>&, const CellList<3>&,
-                                                    const CubicSpline<3>&, double);
 template void surface_tension_force_measured_patch<2>(ParticleStore<2>&, const CellList<2>&, double,
                                                       double);
 template void surface_tension_force_measured_patch<3>(ParticleStore<3>&, const CellList<3>&, double,

@@ -29,17 +29,6 @@ namespace meniscus {
 template <int Dim>
 void surface_tension_force(ParticleStore<Dim>& store, double surface_tension, double spacing);
 
-// Eq 7 with the delta function the scheme itself implies ([surface] delta = "kernel"). A
-// surface particle in fluid of pressure p is pushed outward by the symmetric pressure term of
-// Eq 3 through its truncated kernel, 2 p G_i per unit volume with G_i = n_i . sum_j V_j
-// grad_i W_ij; the surface force balances that push at p = sigma kappa (the Laplace pressure)
-// only if delta_i = 2 G_i. With delta = 1/dx the balance sits at p = sigma kappa / (2 G dx),
-// about 25 % high for the cubic spline at h = dx (docs/validation.md). So
-//   f_i = -sigma kappa_i n_i 2 G_i.
-template <int Dim>
-void surface_tension_force_kernel_delta(ParticleStore<Dim>& store, const CellList<Dim>& cells,
-                                        const CubicSpline<Dim>& kernel, double surface_tension);
-
 // Eq 7 with the interface patch each surface particle carries measured instead of assumed
 // ([surface] delta = "patch"): the number density of surface particles around i,
 // sum_j W_{dim-1}(r_ij) over the particle and its surface neighbours on the same face

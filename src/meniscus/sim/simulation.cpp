@@ -91,9 +91,7 @@ void Simulation<Dim>::init(const Case& c) {
     detect_at_prediction_ = c.surface.detection == "per_evaluation";
     wide_detection_ = detection_list_radius() > list_radius() * (1.0 + 1e-12);
     surface_tension_ = c.fluid.surface_tension;
-    delta_ = c.surface.delta == "kernel"  ? SurfaceDelta::kKernel
-             : c.surface.delta == "patch" ? SurfaceDelta::kPatch
-                                          : SurfaceDelta::kSpacing;
+    delta_ = c.surface.delta == "patch" ? SurfaceDelta::kPatch : SurfaceDelta::kSpacing;
     correct_momentum_ = surface_tension_ > 0.0 && c.surface.momentum_correction != "none";
     correct_torque_ = correct_momentum_ && c.surface.momentum_correction == "per_piece_angular";
   }
@@ -198,9 +196,6 @@ void Simulation<Dim>::evaluate(bool detect) {
   if (surface_) surface_->reconstruct(store_, cells_);
   if (surface_ && surface_tension_ > 0.0) {
     switch (delta_) {
-      case SurfaceDelta::kKernel:
-        surface_tension_force_kernel_delta(store_, cells_, kernel_, surface_tension_);
-        break;
       case SurfaceDelta::kPatch:
         surface_tension_force_measured_patch(store_, cells_, kernel_.smoothing_length(),
                                              surface_tension_);

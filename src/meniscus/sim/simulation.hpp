@@ -196,7 +196,7 @@ class Simulation {
   std::vector<double> energy_sums_;  // block sums of the energy budget
   StageSeconds stage_seconds_;
   // [surface] delta: which of Eq 7's delta functions (surface_force.hpp).
-  enum class SurfaceDelta { kSpacing, kKernel, kPatch } delta_ = SurfaceDelta::kSpacing;
+  enum class SurfaceDelta { kSpacing, kPatch } delta_ = SurfaceDelta::kSpacing;
   double shifting_ = 0.0;
   std::vector<Vec<Dim>> shift_;
   bool correct_shift_rotation_ = false;  // shifting_correction = "per_piece_angular"

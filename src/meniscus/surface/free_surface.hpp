@@ -62,10 +62,10 @@ enum class FitStatus : std::uint8_t {
 // How far the neighbour lists given to detect() and reconstruct() must reach: coverage reaches
 // 2 r, the frame and the 2D stencils the kernel support 2h. The 3D fit reaches further (3h or
 // 4h) but only among surface particles: reconstruct() finds those itself.
-// surface.frame as SurfaceParams::plane_frame_below_cosine: paper -2 (never), surface_plane 1
-// (always), guarded cos 45 degrees.
+// surface.frame as SurfaceParams::plane_frame_below_cosine: paper -2 (never), guarded cos 45
+// degrees.
 inline double plane_frame_below_cosine(const std::string& frame) {
-  return frame == "surface_plane" ? 1.0 : frame == "guarded" ? 0.7071067811865476 : -2.0;
+  return frame == "guarded" ? 0.7071067811865476 : -2.0;
 }
 
 template <int Dim>
