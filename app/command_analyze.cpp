@@ -71,6 +71,7 @@ std::string analysis_text(const std::string& dir, const RunAnalysis& a) {
   row("angular momentum drift", a.angular_momentum_drift, nan,
       a.dimension == 2 ? "kg m^2/s per m" : "kg m^2/s");
   row("  / |L0|", a.angular_momentum_drift_relative, nan, "");
+  row("spin at t = 0, |L0 about the centroid| / I0", a.spin_rate, nan, "rad/s");
   row("centroid drift, max |c - c0|", a.centroid_drift, nan, "m");
   const char* energy_unit = a.dimension == 2 ? "J/m" : "J";
   row("energy KE0 + SE0", a.energy_scale, nan, energy_unit);

@@ -111,6 +111,30 @@ TEST(RunAnalysis, RecoversThePlantedValues) {
   EXPECT_EQ(j["period_fits"].size(), 2u);
 }
 
+TEST(RunAnalysis, ASpinningStartIsNamedAndARoundOffAngularMomentumIsNotDividedBy) {
+  // Spinning at 100 rad/s about its centroid (L0 = I0 * 100 with I0 = M0 (xx + yy) at t = 0):
+  // the spin rate comes back and a note says the fit is not the mode of a drop at rest.
+  const TempDir dir;
+  SyntheticRun s;
+  const double inertia = s.mass0() * 0.5 * s.radius * s.radius;
+  s.angular_momentum0 = 100.0 * inertia;
+  write_synthetic_run(dir.path(), s);
+  RunAnalysis a = analyze_run(dir.path());
+  EXPECT_NEAR(a.spin_rate, 100.0, 1e-9 * 100.0);
+  ASSERT_EQ(a.notes.size(), 1u);
+  EXPECT_NE(a.notes[0].find("spins at 100 rad/s"), std::string::npos) << a.notes[0];
+  EXPECT_NEAR(a.angular_momentum_drift_relative, s.angular_momentum_drift / s.angular_momentum0,
+              1e-12);
+  // L0 at round-off (a drop that only translates): no relative drift, no note.
+  const TempDir still;
+  s.angular_momentum0 = 1e-20;
+  write_synthetic_run(still.path(), s);
+  a = analyze_run(still.path());
+  EXPECT_TRUE(std::isnan(a.angular_momentum_drift_relative));
+  EXPECT_LT(a.spin_rate, 1e-9);
+  EXPECT_TRUE(a.notes.empty());
+}
+
 // An ellipse of aspect ratio 1.1 released at rest (the 2D drop's case file) is also compared
 // with the inviscid drop of that start: a signal planted at that drop's fitted omega scores zero
 // against it and the amplitude's own shift against Rayleigh. Started moving, it has no reference.

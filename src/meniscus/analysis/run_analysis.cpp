@@ -277,6 +277,33 @@ double RunAnalysis::rel_error_inviscid() const {
   return omega_inviscid > 0.0 ? (omega() - omega_inviscid) / omega_inviscid : kNaN;
 }
 
+// The start's own rotation (RunAnalysis::spin_rate), and a note where it is large enough to
+// matter: a spinning drop's moment_xx - moment_yy turns with it, so what the fit measures is
+// not the mode of a drop at rest, which is what every theory here describes.
+void spin_of_the_start(const DiagnosticsTable& t, int dim, RunAnalysis& a) {
+  const double mass = t.column("mass").front();
+  const Eigen::Vector3d c0 = row_vector(axis_columns(t, "centroid", dim), 0);
+  const Eigen::Vector3d p0 = row_vector(axis_columns(t, "momentum", dim), 0);
+  Eigen::Vector3d l0 = Eigen::Vector3d::Zero();
+  if (dim == 2) {
+    l0[2] = t.column("angular_momentum").front();
+  } else {
+    l0 = row_vector(axis_columns(t, "angular_momentum", 3), 0);
+  }
+  const Eigen::Vector3d own = l0 - c0.cross(p0);  // about the centroid: L - c x P
+  double trace = 0.0;
+  for (int d = 0; d < dim; ++d) trace += t.column(fmt::format("moment_{0}{0}", kAxes[d])).front();
+  const double inertia = mass * (dim == 2 ? trace : 2.0 / 3.0 * trace);
+  a.spin_rate = inertia > 0.0 ? own.norm() / inertia : kNaN;
+  if (a.spin_rate > 0.01 * a.omega_theory) {
+    a.notes.push_back(fmt::format(
+        "the body spins at {:.4g} rad/s at t = 0 ({:.1f} % of Rayleigh's omega): its "
+        "moment_xx - moment_yy turns with it, so the fitted omega and damping are not the mode "
+        "of a drop at rest that the theories describe",
+        a.spin_rate, 100.0 * a.spin_rate / a.omega_theory));
+  }
+}
+
 RunAnalysis analyze_diagnostics(const DiagnosticsTable& t, const Case& c,
                                 const AnalysisOptions& o) {
   const int dim = c.dimension;
@@ -361,7 +388,11 @@ RunAnalysis analyze_diagnostics(const DiagnosticsTable& t, const Case& c,
                            : axis_columns(t, "angular_momentum", 3);
   a.angular_momentum_drift = max_change(angular, rows);
   const double l0 = row_vector(angular, 0).norm();
-  a.angular_momentum_drift_relative = l0 > 0.0 ? a.angular_momentum_drift / l0 : kNaN;
+  const double round_off = 1e-9 * mass.front() * (a.radius > 0.0 ? a.radius : 0.0) *
+                           *std::max_element(speed.begin(), speed.end());
+  a.angular_momentum_drift_relative =
+      l0 > round_off ? a.angular_momentum_drift / l0 : kNaN;
+  spin_of_the_start(t, dim, a);
   a.centroid_drift = max_change(axis_columns(t, "centroid", dim), rows);
   energy_budget(t, a);
   return a;
@@ -445,6 +476,7 @@ nlohmann::json analysis_json(const RunAnalysis& a) {
   j["momentum_drift_relative"] = num(a.momentum_drift_relative);
   j["angular_momentum_drift"] = num(a.angular_momentum_drift);
   j["angular_momentum_drift_relative"] = num(a.angular_momentum_drift_relative);
+  j["spin_rate"] = num(a.spin_rate);
   j["centroid_drift"] = num(a.centroid_drift);
   j["energy_scale"] = num(a.energy_scale);
   j["max_energy_rise"] = num(a.max_energy_rise);

@@ -113,7 +113,12 @@ struct RunAnalysis {
   double momentum_drift = 0.0;           // max |P - P0|, kg m/s
   double momentum_drift_relative = 0.0;  // by M0 times the largest max_speed (NaN if never moving)
   double angular_momentum_drift = 0.0;   // max |L - L0|, kg m^2/s (per unit depth in 2D)
-  double angular_momentum_drift_relative = 0.0;  // by |L0|; NaN when L0 = 0
+  // By |L0|; NaN when L0 is zero or round-off (below 1e-9 of M0 times the equivalent radius
+  // times the largest max_speed, as for a drop that only translates).
+  double angular_momentum_drift_relative = 0.0;
+  // The body's own rotation at t = 0: |L0 - M0 c0 x v_c0| (about the centroid) over the moment
+  // of inertia about it (M0 (moment_xx + moment_yy) in 2D, 2/3 M0 times the trace in 3D), rad/s.
+  double spin_rate = 0.0;
   double centroid_drift = 0.0;                   // max |c - c0|, m
   // The energy budget (diagnostics.csv's energy columns; NaN for a record without them). E is
   // total_energy = kinetic + compression + surface energy, W the viscous work (<= 0), both J
