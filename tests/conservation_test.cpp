@@ -125,6 +125,35 @@ TEST(Conservation, AngularMomentumWithViscosityAndXsphReported) {
   EXPECT_LT(d3, 1e-2);
 }
 
+// The corrected viscous term's pair forces are not central; remove_viscous_torque takes their
+// net torque out of each piece, so a spinning drop with shear in it (velocity noise) keeps its
+// angular momentum to round-off (measured 7.5e-16 in 2D and 7.3e-16 in 3D in 300 steps at
+// mu = 1e-2); without that removal it drifts by 9.6e-6 (2D) and 1.4e-4 (3D), with the plain
+// gradient, which has none, by 1.4e-4 and 1.2e-3.
+template <int Dim>
+double sheared_spin_drift(bool corrected) {
+  Case c = testing::water_case(Dim);
+  c.fluid.viscosity = 1e-2;
+  c.discretization.xsph_epsilon = 0.0;
+  c.discretization.viscous_gradient = corrected ? "corrected" : "plain";
+  const double radius_in_dx = Dim == 2 ? 10.0 : 5.0;
+  const double omega = 0.5 / (radius_in_dx * c.discretization.spacing);
+  auto sim = make_drop<Dim>(c, radius_in_dx, omega, Vec<Dim>::Zero(), 0.05);
+  const auto start = sim.diagnostics();
+  for (int k = 0; k < 300; ++k) sim.step();
+  const auto end = sim.diagnostics();
+  return (end.angular_momentum - start.angular_momentum).norm() / start.angular_momentum.norm();
+}
+
+TEST(Conservation, CorrectedViscousTermKeepsAngularMomentum) {
+  const double d2 = sheared_spin_drift<2>(true), d3 = sheared_spin_drift<3>(true);
+  const double p2 = sheared_spin_drift<2>(false), p3 = sheared_spin_drift<3>(false);
+  std::printf("angular momentum drift, mu = 1e-2, sheared spin, 300 steps: corrected 2D %.2e, "
+              "3D %.2e; plain (no torque removal) 2D %.2e, 3D %.2e\n", d2, d3, p2, p3);
+  EXPECT_LT(d2, 1e-8);
+  EXPECT_LT(d3, 1e-8);
+}
+
 // Shifting moves particles without their velocities and so changes the angular momentum; with
 // its correction the spinning drop keeps it as well as with no shifting at all.
 TEST(Conservation, ShiftingKeepsAngularMomentumWithItsCorrection) {

@@ -45,9 +45,36 @@ void viscous_stress(ParticleStore<Dim>& store, const CellList<Dim>& cells,
             : stress_pass<Dim, false>(store, cells, kernel, viscosity);
 }
 
+template <int Dim>
+double remove_viscous_torque(ParticleStore<Dim>& store, const ConnectedPieces& pieces,
+                             PieceRotation& work) {
+  const auto everyone = [](std::size_t) { return true; };
+  const auto mass = [&](std::size_t i) { return store.mass[i]; };
+  const auto torque = [&](std::size_t i, const Vec<3>& r) {
+    const Vec<Dim> internal =
+        store.acceleration[i] - store.body_force[i] / store.density[i];
+    return Vec<3>(store.mass[i] * r.cross(lift<Dim>(internal)));
+  };
+  const double largest = remove_piece_rotation<Dim>(store.position, store.owned, pieces, everyone,
+                                                    mass, torque, store.acceleration, work);
+  // work.moment now holds each piece's rotation s, so the added acceleration is s x r_i.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < store.owned; ++i) {
+    const std::uint32_t p = pieces.piece(i);
+    const Vec<3> added = work.moment[p].cross(lift<Dim>(store.position[i]) - work.centroid[p]);
+    store.viscous_power[i] += store.mass[i] * lift<Dim>(store.velocity[i]).dot(added);
+  }
+  return largest;
+}
+
 template void viscous_stress<2>(ParticleStore<2>&, const CellList<2>&, const CubicSpline<2>&,
                                 double, bool);
 template void viscous_stress<3>(ParticleStore<3>&, const CellList<3>&, const CubicSpline<3>&,
                                 double, bool);
+
+template double remove_viscous_torque<2>(ParticleStore<2>&, const ConnectedPieces&,
+                                          PieceRotation&);
+template double remove_viscous_torque<3>(ParticleStore<3>&, const ConnectedPieces&,
+                                          PieceRotation&);
 
 }  // namespace meniscus

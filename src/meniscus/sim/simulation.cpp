@@ -220,6 +220,10 @@ void Simulation<Dim>::evaluate(bool detect) {
     // A domain decomposition exchanges the ghosts' density gradients here.
   }
   momentum_and_xsph(store_, cells_, kernel_, params_);  // Eqs 3-4
+  if (params_.viscosity > 0.0 && params_.corrected_viscous_gradient) {
+    label_pieces();
+    remove_viscous_torque(store_, pieces_, viscous_rotation_);
+  }
   clock.charge(stage_seconds_.forces);
 }
 

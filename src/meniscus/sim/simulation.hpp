@@ -199,6 +199,7 @@ class Simulation {
   enum class SurfaceDelta { kSpacing, kPatch } delta_ = SurfaceDelta::kSpacing;
   double shifting_ = 0.0;
   std::vector<Vec<Dim>> shift_;
+  PieceRotation viscous_rotation_;  // remove_viscous_torque's work space
   bool correct_shift_rotation_ = false;  // shifting_correction = "per_piece_angular"
   PieceRotation shift_rotation_;
   std::vector<std::size_t> order_;
