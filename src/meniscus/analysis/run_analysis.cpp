@@ -297,7 +297,7 @@ void spin_of_the_start(const DiagnosticsTable& t, int dim, RunAnalysis& a) {
   a.spin_rate = inertia > 0.0 ? own.norm() / inertia : kNaN;
   if (a.spin_rate > 0.01 * a.omega_theory) {
     a.notes.push_back(fmt::format(
-        "the body spins at {:.4g} rad/s at t = 0 ({:.1f} % of Rayleigh's omega): its "
+        "the fluid spins at {:.4g} rad/s at t = 0 ({:.1f} % of Rayleigh's omega): its "
         "moment_xx - moment_yy turns with it, so the fitted omega and damping are not the mode "
         "of a drop at rest that the theories describe",
         a.spin_rate, 100.0 * a.spin_rate / a.omega_theory));
