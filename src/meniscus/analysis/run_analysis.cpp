@@ -280,16 +280,12 @@ double RunAnalysis::rel_error_inviscid() const {
 // The start's own rotation (RunAnalysis::spin_rate), and a note where it is large enough to
 // matter: a spinning drop's moment_xx - moment_yy turns with it, so what the fit measures is
 // not the mode of a drop at rest, which is what every theory here describes.
-void spin_of_the_start(const DiagnosticsTable& t, int dim, RunAnalysis& a) {
+// l0 is the first row's angular momentum about the origin (2D: its z component).
+void spin_of_the_start(const DiagnosticsTable& t, int dim, const Eigen::Vector3d& l0,
+                       RunAnalysis& a) {
   const double mass = t.column("mass").front();
   const Eigen::Vector3d c0 = row_vector(axis_columns(t, "centroid", dim), 0);
   const Eigen::Vector3d p0 = row_vector(axis_columns(t, "momentum", dim), 0);
-  Eigen::Vector3d l0 = Eigen::Vector3d::Zero();
-  if (dim == 2) {
-    l0[2] = t.column("angular_momentum").front();
-  } else {
-    l0 = row_vector(axis_columns(t, "angular_momentum", 3), 0);
-  }
   const Eigen::Vector3d own = l0 - c0.cross(p0);  // about the centroid: L - c x P
   double trace = 0.0;
   for (int d = 0; d < dim; ++d) trace += t.column(fmt::format("moment_{0}{0}", kAxes[d])).front();
@@ -387,12 +383,15 @@ RunAnalysis analyze_diagnostics(const DiagnosticsTable& t, const Case& c,
                            ? std::vector<const std::vector<double>*>{&t.column("angular_momentum")}
                            : axis_columns(t, "angular_momentum", 3);
   a.angular_momentum_drift = max_change(angular, rows);
-  const double l0 = row_vector(angular, 0).norm();
+  // The 2D column is the z component: lift it to (0, 0, L) for the cross products.
+  const Eigen::Vector3d l0_vector =
+      dim == 2 ? Eigen::Vector3d(0.0, 0.0, angular[0]->front()) : row_vector(angular, 0);
+  const double l0 = l0_vector.norm();
   const double round_off = 1e-9 * mass.front() * (a.radius > 0.0 ? a.radius : 0.0) *
                            *std::max_element(speed.begin(), speed.end());
   a.angular_momentum_drift_relative =
       l0 > round_off ? a.angular_momentum_drift / l0 : kNaN;
-  spin_of_the_start(t, dim, a);
+  spin_of_the_start(t, dim, l0_vector, a);
   a.centroid_drift = max_change(axis_columns(t, "centroid", dim), rows);
   energy_budget(t, a);
   return a;
