@@ -3,8 +3,8 @@
 # (preset tsan, build-tsan/; GCC's libgomp is not instrumented and gives false reports) and runs
 # short 2-thread runs with Archer loaded (it tells TSan about OpenMP's barriers and reductions):
 # the 2D and 3D drops and collisions of cases/ with surface tension, the 3D ones coarsened, with
-# options set so that every parallel loop runs (both methods, and so both densities, the three
-# reconstructions, the kernel delta, the adaptive step, a short relaxation, artificial stress,
+# options set so that every parallel loop runs (both methods, and so both densities and both
+# surface deltas, the three reconstructions, the adaptive step, a short relaxation, artificial stress,
 # the angular correction).
 # Exit 1 on the first race.
 #   bash scripts/tsan.sh [STEPS]      (default 60 steps per run: past the reordering at step 50)
@@ -47,6 +47,5 @@ run collision_off_center_2d cases/collision_off_center_2d.toml --set surface.rec
 run oscillating_drop_3d cases/oscillating_drop_3d.toml --set discretization.spacing=4.0e-4
 run collision_head_on_3d cases/collision_head_on_3d.toml --set discretization.spacing=6.0e-4
 run cube_drop_3d cases/cube_drop_3d.toml --set discretization.spacing=5.0e-4 \
-  --set surface.delta=kernel \
   --set surface.reconstruction=high_order
 rm -rf "$out"

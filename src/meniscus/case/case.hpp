@@ -55,7 +55,7 @@ struct SurfaceCaseParams {
   double detection_radius = 1.3;       // r / h of the coverage circle (2D) or sphere (3D)
   std::string reconstruction = "least_squares";  // least_squares | paper | high_order
   std::string momentum_correction = "per_piece_angular";  // | per_piece | none
-  std::string delta = "patch";  // patch | spacing (1/dx, Eq 7) | kernel
+  std::string delta = "patch";  // patch | spacing (1/dx, Eq 7)
   std::string frame = "guarded";  // 3D fit frame: guarded | paper (z' from O', Eq 24)
   friend bool operator==(const SurfaceCaseParams&, const SurfaceCaseParams&) = default;
 };

@@ -105,7 +105,8 @@ std::vector<KeySpec> build_schema() {
        .presence = P::kRequired,
        .lower = above(0),
        .unit = "m",
-       .description = "initial particle spacing dx (also the surface delta 1/dx, Eq 7)",
+       .description = "initial particle spacing dx (also the surface delta 1/dx of Eq 7 with "
+                      "surface.delta = spacing)",
        .set = [](Case& c, std::size_t,
                  const KeyValue& v) { c.discretization.spacing = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.discretization.spacing; }});
@@ -258,9 +259,10 @@ std::vector<KeySpec> build_schema() {
        .presence = P::kDefault,
        .default_value = std::string("zhang2010"),
        .choices = {"zhang2010", "none"},
-       .description = "free-surface treatment: zhang2010 (detection every evaluation, Shepard "
-                      "density on the surface (Eq 2), interface reconstruction) or none (plain "
-                      "summation density everywhere)",
+       .description = "free-surface treatment: zhang2010 (coverage detection, interface "
+                      "reconstruction and the surface force of Eq 7 on the detected particles) "
+                      "or none (no detection and no surface force: the bulk scheme alone; Eq 1 "
+                      "without Shepard with density = summation)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.model = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.model; }});
   add({.path = "surface.detection",
@@ -268,10 +270,10 @@ std::vector<KeySpec> build_schema() {
        .presence = P::kDefault,
        .default_value = std::string(SurfaceCaseParams{}.detection),
        .choices = {"per_evaluation", "per_step"},
-       .description = "when the coverage test runs: per_evaluation (at the predicted state "
-                      "and at the step's end) or per_step (once per step, at its end; the "
-                      "predictor's evaluation keeps those flags: half the detection time, but "
-                      "the square's corners then blow up)",
+       .description = "when the coverage test runs: per_step (once per step, on its final "
+                      "state, whose flags the next step's predictor evaluation keeps; the "
+                      "method's: half the detection time) or per_evaluation (also at the "
+                      "predicted state; the paper's)",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.surface.detection = as_string(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.detection; }});
   add({.path = "surface.detection_radius",
@@ -282,9 +284,9 @@ std::vector<KeySpec> build_schema() {
        .upper = at_most(2.0),
        .description = "radius of the coverage circle (2D) / sphere (3D) as a ratio to h; above "
                       "sqrt(3)/2, or a cubic lattice's second layer counts as surface (1/sqrt(2) "
-                      "in 2D); above 1 the detection searches its own neighbour list to 2r (1.3 in "
-                      "the 3D collisions: packing holes inside merging drops are not surface, "
-                      "docs/validation.md)",
+                      "in 2D); above 1 the detection searches its own neighbour list to 2r. The "
+                      "method's 1.3: at 1 packing holes inside a body count as surface and Eq 7 "
+                      "on them feeds energy (docs/method.md); the paper's is 1",
        .set = [](Case& c, std::size_t,
                  const KeyValue& v) { c.surface.detection_radius = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.surface.detection_radius; }});
