@@ -446,6 +446,20 @@ TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
   EXPECT_NEAR(sq.final_aspect_ratio, (1 + std::abs(a)) / (1 - std::abs(a)), 1e-12);
   EXPECT_TRUE(sq.kinetic.decaying());
   EXPECT_DOUBLE_EQ(sq.kinetic.start, 0.0);
+  // Its kinetic energy, e^(-t / 1.5 ms) sin^2(2000 t), peaks every pi / 2000 s at the same phase,
+  // so the first and last thirds' peaks are two of those apart and their ratio is e^(-dt / tau).
+  // Mode 4 of the 2D drop decays at 2 n (n - 1) nu / R^2 = 24 nu / R^2 (R of the area 1e-3 m^2),
+  // and the viscosity that would decay its energy at 1 / tau is mu / (2 tau gamma_4).
+  const Case fluid = default_case({"time.end=0.005"});
+  const double nu = fluid.fluid.viscosity / fluid.fluid.density;
+  const double gamma4 = 24.0 * nu / (1e-3 / std::numbers::pi);
+  const double span = sq.kinetic.late_peak_time - sq.kinetic.early_peak_time;
+  EXPECT_NEAR(span, 2.0 * std::numbers::pi / 2e3, 1.01 * kSquareDt);
+  EXPECT_NEAR(sq.decay.mode4_rate, gamma4, 1e-12 * gamma4);
+  EXPECT_NEAR(sq.decay.theory_envelope_ratio, std::exp(-2.0 * gamma4 * span), 1e-12);
+  EXPECT_NEAR(sq.decay.equivalent_viscosity, fluid.fluid.viscosity / (2.0 * 1.5e-3 * gamma4),
+              1e-3 * fluid.fluid.viscosity / (2.0 * 1.5e-3 * gamma4));
+  ASSERT_EQ(sq.rms_speeds.size(), sq.speeds.size());
   ASSERT_EQ(sq.strip.size(), 6u) << sq.strip_note;
   EXPECT_EQ(sq.strip[2].png.filename(), "000011.png");  // 1.1 ms at every = 0.1 ms
   EXPECT_NEAR(sq.strip[5].frame_time, 4.5e-3, 1e-12);
@@ -505,6 +519,11 @@ TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
   EXPECT_NE(md.find("![square_2d snapshots](dynamics/strip_square_2d.png)"), std::string::npos);
   EXPECT_NE(md.find("](dynamics/frequency_2d.png)"), std::string::npos);
   EXPECT_NE(md.find("| final aspect ratio, square_2d | 1.0"), std::string::npos) << md;
+  EXPECT_NE(md.find(fmt::format("| equivalent viscosity of the run's decay (mode 4) | {:.3g} "
+                                "mPa s |",
+                                1e3 * sq.decay.equivalent_viscosity)),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("particles flying off (last frame), square_2d | 1 of 19 | 0 farther than 2 "
                     "dx from all others | NOT MET"),
             std::string::npos)

@@ -339,6 +339,24 @@ void read_summary(PaperRunResult& r) {
   if (s.contains("error") && s["error"].is_string()) r.error = s["error"].get<std::string>();
 }
 
+void relaxation_decay(const DiagnosticsTable& t, const Case& c, PaperRunResult& r) {
+  RelaxationDecay& d = r.decay;
+  const KineticEnergy& k = r.kinetic;
+  d.viscosity = c.fluid.viscosity;
+  const double volume = t.column("volume").front();
+  if (!(volume > 0.0) || !(c.fluid.density > 0.0)) return;
+  d.radius = equivalent_radius(c.dimension, volume);
+  const double nu = c.fluid.viscosity / c.fluid.density;
+  d.mode4_rate = lamb_damping_rate(c.dimension, 4, nu, d.radius);
+  const double span = k.late_peak_time - k.early_peak_time;
+  if (!(span > 0.0)) return;
+  d.theory_envelope_ratio = std::exp(-2.0 * d.mode4_rate * span);
+  // Lamb's rate is linear in the viscosity: mu_eq / mu = (the run's rate) / gamma_4.
+  if (k.envelope_ratio > 0.0 && k.envelope_ratio < 1.0 && d.mode4_rate > 0.0)
+    d.equivalent_viscosity =
+        c.fluid.viscosity * -std::log(k.envelope_ratio) / (2.0 * span * d.mode4_rate);
+}
+
 void read_history(const DiagnosticsTable& t, const Case& c, const ShapeRun* paper,
                   PaperRunResult& r) {
   const int dim = c.dimension;
@@ -399,14 +417,23 @@ void read_history(const DiagnosticsTable& t, const Case& c, const ShapeRun* pape
   k.max_time = time[static_cast<std::size_t>(max_it - ke.begin())];
   const std::size_t third = rows / 3;
   if (third >= 1) {
-    const double early = *std::max_element(ke.begin(), ke.begin() + static_cast<long>(third));
-    const double late = *std::max_element(ke.end() - static_cast<long>(third), ke.end());
-    if (early > 0.0) k.envelope_ratio = late / early;
+    const auto early = std::max_element(ke.begin(), ke.begin() + static_cast<long>(third));
+    const auto late = std::max_element(ke.end() - static_cast<long>(third), ke.end());
+    if (*early > 0.0) k.envelope_ratio = *late / *early;
+    k.early_peak_time = time[static_cast<std::size_t>(early - ke.begin())];
+    k.late_peak_time = time[static_cast<std::size_t>(late - ke.begin())];
   }
+  if (r.spec.kind == PaperRunKind::kRelaxation) relaxation_decay(t, c, r);
   if (paper != nullptr) {
     const auto& speed = t.column("max_speed");
-    for (const TimedPaper& p : paper->speeds)
+    const auto& mass = t.column("mass");
+    std::vector<double> rms(rows, kNaN);
+    for (std::size_t i = 0; i < rows; ++i)
+      if (mass[i] > 0.0) rms[i] = std::sqrt(2.0 * std::max(ke[i], 0.0) / mass[i]);
+    for (const TimedPaper& p : paper->speeds) {
       r.speeds.push_back(timed_value(time, dt, speed, p.time, p.value));
+      r.rms_speeds.push_back(timed_value(time, dt, rms, p.time, p.value));
+    }
     for (const TimedPaper& p : paper->aspects)
       r.aspects.push_back(timed_value(time, dt, aspect, p.time, p.value));
   }
@@ -1079,17 +1106,19 @@ void md_speeds(std::string& md, const PaperRunResult& r, const char* figures) {
       "Largest particle speed at the paper's times ({}; diagnostics row nearest "
       "each time):\n\n",
       figures);
-  md += "| t (ms) | row t (ms) | ours (m/s) | paper (m/s) | ours / paper |\n";
-  md += "|---:|---:|---:|---:|---:|\n";
-  for (const TimedValue& s : r.speeds) {
+  md += "| t (ms) | row t (ms) | ours (m/s) | paper (m/s) | ours / paper | ours, rms (m/s) |\n";
+  md += "|---:|---:|---:|---:|---:|---:|\n";
+  for (std::size_t i = 0; i < r.speeds.size(); ++i) {
+    const TimedValue& s = r.speeds[i];
     if (!s.reached) {
-      md += fmt::format("| {:g} | not reached | - | {:g} | - |\n", 1e3 * s.time, s.paper);
+      md += fmt::format("| {:g} | not reached | - | {:g} | - | - |\n", 1e3 * s.time, s.paper);
       continue;
     }
-    md += fmt::format("| {:g} | {:.3f} | {:.3g} | {:g} | {:.2f} |\n", 1e3 * s.time,
-                      1e3 * s.row_time, s.value, s.paper, s.value / s.paper);
+    const double rms = i < r.rms_speeds.size() ? r.rms_speeds[i].value : kNaN;
+    md += fmt::format("| {:g} | {:.3f} | {:.3g} | {:g} | {:.2f} | {} |\n", 1e3 * s.time,
+                      1e3 * s.row_time, s.value, s.paper, s.value / s.paper, num(rms, "{:.3g}"));
   }
-  md += "\n";
+  md += "\nThe rms speed is sqrt(2 KE / M), the flow's own scale beside the fastest particle's.\n\n";
 }
 
 void md_strip(std::string& md, const PaperRunResult& r) {
@@ -1112,6 +1141,17 @@ void md_energy_rows(std::string& md, const PaperRunResult& r) {
       "| kinetic energy, peak of the last third / peak of the first third | {} | decays "
       "(viscous dissipation) | below 1 | {} |\n",
       num(k.envelope_ratio, "{:.3g}"), decaying_status(r));
+  if (r.spec.kind != PaperRunKind::kRelaxation) return;
+  const RelaxationDecay& d = r.decay;
+  md += fmt::format(
+      "| the same ratio that the liquid's viscosity allows (mode 4, gamma_4 = {} 1/s, peaks at "
+      "{} and {} ms) | {} | - | - | |\n",
+      num(d.mode4_rate, "{:.3g}"), num(1e3 * k.early_peak_time, "{:.3f}"),
+      num(1e3 * k.late_peak_time, "{:.3f}"), num(d.theory_envelope_ratio, "{:.3g}"));
+  md += fmt::format(
+      "| equivalent viscosity of the run's decay (mode 4) | {} mPa s | - | the liquid's {} mPa s "
+      "| |\n",
+      num(1e3 * d.equivalent_viscosity, "{:.3g}"), num(1e3 * d.viscosity, "{:.3g}"));
 }
 
 void md_flying_rows(std::string& md, const PaperRunResult& r) {
@@ -1152,6 +1192,15 @@ void md_relaxation(std::string& md, const PaperValidation& v) {
     md_energy_rows(md, r);
     md_flying_rows(md, r);
     md += "\n";
+    md += fmt::format(
+        "Decay: the {} excites mode 4 and higher, not mode 2, and mode 4 decays slowest. With the "
+        "liquid's viscosity alone ({:.3g} mPa s) the kinetic energy's peak in the last third of the "
+        "record is at least {} of the first third's, so the drop is still "
+        "oscillating at its end: a drop at rest within the record has been damped by its scheme. "
+        "The equivalent viscosity is the one that would make mode 4 decay as this run's peaks do; "
+        "energy that sits in the faster modes makes it an upper estimate.\n\n",
+        square ? "square" : "cube", 1e3 * r.decay.viscosity,
+        num(r.decay.theory_envelope_ratio, "{:.3g}"));
     md += fmt::format(
         "Outline aspect ratio: the surface particles' distance from the drop's centre, fitted over "
         "the directions by the harmonics up to degree {} (least squares), largest over smallest "
@@ -1345,7 +1394,16 @@ J run_json(const PaperRunResult& r) {
         {"max_time", jnum(r.kinetic.max_time)},
         {"end", jnum(r.kinetic.end)},
         {"envelope_ratio", jnum(r.kinetic.envelope_ratio)},
-        {"decaying", std::isfinite(r.kinetic.envelope_ratio) ? J(r.kinetic.decaying()) : J()}};
+        {"decaying", std::isfinite(r.kinetic.envelope_ratio) ? J(r.kinetic.decaying()) : J()},
+        {"early_peak_time", jnum(r.kinetic.early_peak_time)},
+        {"late_peak_time", jnum(r.kinetic.late_peak_time)}};
+    if (s.kind == PaperRunKind::kRelaxation) {
+      j["decay"] = {{"radius", jnum(r.decay.radius)},
+                    {"mode4_rate", jnum(r.decay.mode4_rate)},
+                    {"theory_envelope_ratio", jnum(r.decay.theory_envelope_ratio)},
+                    {"equivalent_viscosity", jnum(r.decay.equivalent_viscosity)},
+                    {"viscosity", jnum(r.decay.viscosity)}};
+    }
     if (s.kind == PaperRunKind::kCollision) {
       j["max_elongation"] = jnum(r.max_elongation);
       j["max_elongation_time"] = jnum(r.max_elongation_time);
@@ -1369,6 +1427,7 @@ J run_json(const PaperRunResult& r) {
       j["outline_history"] = {{"time", r.outline_time}, {"aspect_ratio", r.outline_aspect}};
     }
     j["max_speed_at_paper_times"] = timed_json(r.speeds);
+    j["rms_speed_at_paper_times"] = timed_json(r.rms_speeds);
     j["aspect_ratio_at_paper_times"] = timed_json(r.aspects);
     j["diagnostics_error"] = r.diagnostics_error.empty() ? J() : J(r.diagnostics_error);
     if (r.flying) {

@@ -162,7 +162,23 @@ struct KineticEnergy {
   // Peak over the last third of the record / peak over the first third: below 1 when the
   // oscillation decays.
   double envelope_ratio = std::numeric_limits<double>::quiet_NaN();
+  double early_peak_time = std::numeric_limits<double>::quiet_NaN();  // s, of those two peaks
+  double late_peak_time = std::numeric_limits<double>::quiet_NaN();
   bool decaying() const { return envelope_ratio < 1.0; }
+};
+
+// What the liquid's own viscosity lets a relaxing square or cube lose between those two peaks.
+// Their symmetry excites mode 4 and higher, never 2; mode 4 decays slowest, at Lamb's rate
+// gamma_4 (theory.hpp), so the kinetic energy's peaks, squares of the amplitude, fall at most
+// as exp(-2 gamma_4 dt). The viscosity that would make mode 4 decay as the run's peaks do is
+// the run's equivalent viscosity (an upper estimate: energy in the faster modes 6, 8, ... decays
+// sooner).
+struct RelaxationDecay {
+  double radius = std::numeric_limits<double>::quiet_NaN();  // m, of the circle / sphere
+  double mode4_rate = std::numeric_limits<double>::quiet_NaN();  // gamma_4, 1/s
+  double theory_envelope_ratio = std::numeric_limits<double>::quiet_NaN();
+  double equivalent_viscosity = std::numeric_limits<double>::quiet_NaN();  // Pa s
+  double viscosity = std::numeric_limits<double>::quiet_NaN();  // Pa s, the liquid's
 };
 
 // A snapshot chosen for a strip.
@@ -196,6 +212,9 @@ struct PaperRunResult {
   double final_time = std::numeric_limits<double>::quiet_NaN();
   KineticEnergy kinetic;
   std::vector<TimedValue> speeds;   // max_speed at the paper's times
+  // sqrt(2 KE / M) at the same times: whether the largest speed is the flow's or a few particles'.
+  std::vector<TimedValue> rms_speeds;
+  RelaxationDecay decay;  // relaxation runs
   std::vector<TimedValue> aspects;  // aspect ratio at the paper's times (2D head-on: 0.057 s)
   std::vector<double> aspect_time, aspect_ratio;  // the history, thinned to <= 2000 points
   // Collisions: the extent across the approach over the extent along it (approach = the axis
