@@ -54,6 +54,8 @@ TEST(Relaxation, RelaxesThePackedEllipseInItsCircleAndStretchesItBack) {
   EXPECT_NEAR(relaxation_speed_tolerance(c),
               0.01 * std::sqrt(c.fluid.surface_tension / (c.fluid.density * radius)), 1e-15);
   EXPECT_GT(r.final_max_speed, relaxation_speed_tolerance(c));
+  EXPECT_EQ(r.tolerance, relaxation_speed_tolerance(c));
+  EXPECT_FALSE(r.at_rest);  // the run is told it starts from a drop still settling
   EXPECT_NEAR(r.simulated_time / (steps * acoustic_step), 1.0, 1e-3);
 
   ASSERT_EQ(relaxed.owned, packed.owned);

@@ -89,6 +89,7 @@ RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
   report.ran = true;
   const double duration = relaxation_time(c);
   const double tolerance = relaxation_speed_tolerance(c);
+  report.tolerance = tolerance;
   for (long s = 0; sim.time() < duration * (1.0 - 1e-12); ++s) {
     sim.step();
     auto& p = sim.particles();
@@ -100,7 +101,10 @@ RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
     report.steps = s + 1;
     report.final_max_speed = std::sqrt(vmax2);
     if (s == 0) report.initial_max_speed = report.final_max_speed;
-    if (s > 10 && report.final_max_speed < tolerance) break;
+    if (s > 10 && report.final_max_speed < tolerance) {
+      report.at_rest = true;
+      break;
+    }
   }
   report.simulated_time = sim.time();
   // Back onto the shapes. The simulation reordered its particles; ids say where each came from.

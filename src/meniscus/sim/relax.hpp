@@ -32,6 +32,10 @@ struct RelaxReport {
   double simulated_time = 0.0;  // s
   double initial_max_speed = 0.0;  // m/s, the packing's largest speed after its first step
   double final_max_speed = 0.0;    // m/s
+  double tolerance = 0.0;          // m/s, relaxation_speed_tolerance
+  // Whether it stopped below the tolerance; false when relax.capillary_times ended it first and
+  // the drop starts the run still moving.
+  bool at_rest = false;
   double min_density = 0.0, max_density = 0.0;  // kg/m^3 after relaxation
 };
 

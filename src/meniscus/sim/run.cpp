@@ -111,6 +111,14 @@ void log_fill(const Case& c, const FillReport& fill, const RelaxReport& relax) {
                  "%.6g..%.6g kg/m^3\n",
                  relax.steps, relax.simulated_time, relax.initial_max_speed, relax.final_max_speed,
                  relax.min_density, relax.max_density);
+    if (!relax.at_rest) {
+      std::fprintf(stderr,
+                   "relaxation: not at rest: relax.capillary_times = %g ended it with the largest "
+                   "speed %.1f times its tolerance %.2e m/s; the run starts from a drop still "
+                   "settling\n",
+                   c.relax.capillary_times, relax.final_max_speed / relax.tolerance,
+                   relax.tolerance);
+    }
   }
 }
 
@@ -176,6 +184,8 @@ nlohmann::json relax_json(const RelaxReport& relax) {
           {"simulated_time", relax.simulated_time},
           {"initial_max_speed", relax.initial_max_speed},
           {"final_max_speed", relax.final_max_speed},
+          {"tolerance", relax.tolerance},
+          {"at_rest", relax.at_rest},
           {"min_density", relax.min_density},
           {"max_density", relax.max_density}};
 }
