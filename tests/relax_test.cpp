@@ -86,6 +86,21 @@ TEST(Relaxation, RelaxesThePackedEllipseInItsCircleAndStretchesItBack) {
   EXPECT_GT(*hi - *lo, 0.0);
 }
 
+TEST(Relaxation, AFillAtRestIsNotTakenForADropAtRest) {
+  // At sigma = 0.5 the drop's first steps are slower than the tolerance (a hundredth of its
+  // capillary speed, 3.5 mm/s) only because the fill starts at rest: the damped velocities take
+  // ln 20 / -ln(1 - 0.02) = 148.3 steps to reach 95 % of the speed the forces drive them to.
+  // Judged earlier, the relaxation stopped after 12 steps, having moved nothing.
+  Case c = drop_case_file(0.1);
+  c.fluid.surface_tension = 0.5;
+  ParticleStore<2> p = fill_bodies<2>(c);
+  const RelaxReport r = relax_bodies<2>(c, p);
+  ASSERT_TRUE(r.ran);
+  EXPECT_LT(r.initial_max_speed, r.tolerance);
+  EXPECT_GE(r.steps, 149);
+  EXPECT_TRUE(r.at_rest ? r.final_max_speed < r.tolerance : r.steps == relaxation_steps(c));
+}
+
 TEST(Relaxation, LeavesTheFillAloneWithoutTimeTensionOrACurvedNonLatticeBody) {
   for (int variant = 0; variant < 3; ++variant) {
     Case c = drop_case_file(0.125);

@@ -90,6 +90,10 @@ RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
   const double duration = relaxation_time(c);
   const double tolerance = relaxation_speed_tolerance(c);
   report.tolerance = tolerance;
+  // Rest is judged only once the damped velocities have answered the forces: under a steady
+  // force, v_n = v_terminal (1 - keep^n), 95 % of it after ln 20 / -ln(keep) steps (148 at
+  // damping 0.02). Before that a fill that starts at rest looks at rest whatever its forces.
+  const long settle_steps = static_cast<long>(std::ceil(std::log(20.0) / -std::log(keep)));
   for (long s = 0; sim.time() < duration * (1.0 - 1e-12); ++s) {
     sim.step();
     auto& p = sim.particles();
@@ -101,7 +105,7 @@ RelaxReport relax_bodies(const Case& c, ParticleStore<Dim>& store) {
     report.steps = s + 1;
     report.final_max_speed = std::sqrt(vmax2);
     if (s == 0) report.initial_max_speed = report.final_max_speed;
-    if (s > 10 && report.final_max_speed < tolerance) {
+    if (s + 1 >= settle_steps && report.final_max_speed < tolerance) {
       report.at_rest = true;
       break;
     }

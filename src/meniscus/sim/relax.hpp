@@ -17,8 +17,9 @@
 // fill = "packed" bodies relax the same way. Its measures are the drop's own: it stops once
 // the largest speed is below `relax.tolerance` of the capillary speed sqrt(sigma / (rho R)) of
 // the largest relaxed body (the start's motion is then as small as the spurious currents a
-// static drop may keep), and after `relax.capillary_times` capillary times sqrt(rho R^3 / sigma)
-// at most.
+// static drop may keep), but not before the damped velocities have answered the forces (a fill
+// at rest looks at rest until then), and after `relax.capillary_times` capillary times
+// sqrt(rho R^3 / sigma) at most.
 #include <cstddef>
 
 #include "meniscus/case/case.hpp"
