@@ -1,14 +1,13 @@
 // The paper's 2D collisions (Fig 13) as their case files run them, at sqrt 2 times their spacing
-// (846 particles) and to their full 70 ms: the merged drop stretches to about five times its
+// (874 particles) and to their full 70 ms: the merged drop stretches to about five times its
 // width and pulls back, and it must stay one body through that. Asserted: no particle without
 // another within 2 dx at the end, the kinetic plus surface energy never 5 % above its start (the
 // surface force converts surface energy, it must not make energy), volume within 1 %, linear
 // momentum to round-off and, off centre, angular momentum within 1 % (the targets).
-// Measured on this machine with the case files' shifting 0.1 (2 threads, 10-11 s each): none off,
-// the energy at most its start and 0.59 (head-on) / 0.73 (off centre) of it at 70 ms, volume
-// 0.12 / 0.08 %, angular momentum 0.16 %. With the drops' shifting 0.01 both fail: the stretched
-// neck tears, 803 / 117 particles are off at 70 ms and the energy ends at 7.8 / 3.5 times its
-// start (docs/validation.md, "Twelfth stop").
+// Measured with the method: none off, the energy at most its start and 0.55 (head-on) / 0.66
+// (off centre) of it at 70 ms, volume 0.14 / 0.09 %, linear momentum 1e-15 of M0 v, angular
+// momentum 3.3e-6 of L0. With the 3D shifting strength, 0.01, the stretched neck tears
+// (docs/method.md, "Shifting").
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 

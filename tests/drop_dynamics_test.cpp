@@ -4,8 +4,9 @@
 // the round drop (within 3 %), and of the paper's 798-particle drop as its case file runs it,
 // one period (within 3 %), with detection once per step or at every evaluation (the same
 // omega within 0.1 %); and the cube's case file at twice its spacing, which must stay whole
-// and settle. The paper's 3224-particle target, which this code does not meet yet, is a
-// "validation"-label test in tests/validation/; numbers in docs/validation.md.
+// and settle. The paper's 3224-particle target, which the method does not meet (its sweep in
+// docs/validation/dynamics.md: up to 1.36 % against the paper's 0.43 %), is a
+// "validation"-label test in tests/validation/.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -24,17 +25,22 @@ using testing::read_shipped_case;
 using testing::surface_drop_case;
 
 TEST(DropDynamics, StaticDropHoldsTheLaplacePressure2d) {
+  // R = 16 dx, 812 particles, 2 ms. Measured +3.68 % of sigma / R (the target of the
+  // one-method issue is 2 %, this bound 5 %), largest speed 0.513 of the capillary speed: the
+  // relaxation ends at its cap before the outer layers have settled (docs/method.md).
   expect_laplace_pressure<2>(4.0e-3, 2.5e-4, 2.0e-3);
 }
 
 TEST(DropDynamics, StaticDropHoldsTheLaplacePressure3d) {
-  // R = 12 dx, about 7200 particles, 0.6 ms (two acoustic crossings of the drop).
+  // R = 12 dx, about 7200 particles, 0.6 ms (two acoustic crossings of the drop). Measured
+  // -2.05 % of 2 sigma / R, largest speed 0.091 of the capillary speed.
   expect_laplace_pressure<3>(3.0e-3, 2.5e-4, 6.0e-4);
 }
 
 TEST(DropDynamics, ModeTwoFrequencyReducedDrop3d) {
   // R = 3.42 mm at dx = 0.5 mm (about 1280 particles), aspect ratio 1.1, 1.3 periods.
-  // Measured +0.51 % (damping 95 1/s against the viscous 0.43 1/s).
+  // Measured -2.49 % against Rayleigh (689.49 against 707.08 rad/s), damping 41.4 1/s against
+  // the exact viscous drop's 0.423.
   const Case c = surface_drop_case(3, 3.42e-3, 5.0e-4, 1.1);
   const auto m = measure_mode_two<3>(c, 0.0115);
   EXPECT_NEAR(m.rel_error, 0.0, 0.05);
@@ -42,7 +48,8 @@ TEST(DropDynamics, ModeTwoFrequencyReducedDrop3d) {
 
 TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
   // R = 4 mm at dx = 0.125 mm (3228 particles), started round with the strain rate that gives
-  // about the paper's amplitude (0.2 mm), run 14 ms (about one period).
+  // about the paper's amplitude (0.2 mm), run 14 ms (about one period). Measured +0.59 %
+  // against Rayleigh (486.97 against 484.13 rad/s).
   Case c = surface_drop_case(2, 4.0e-3, 1.25e-4, 1.0, 24.2);
   const auto m = measure_mode_two<2>(c, 0.014);
   EXPECT_NEAR(m.rel_error, 0.0, 0.03);
@@ -50,10 +57,9 @@ TEST(DropDynamics, ModeTwoFrequencyAtThirtyTwoSpacings2d) {
 
 TEST(DropDynamics, PaperOscillatingDrop798OnePeriodWithinThreePercent) {
   // The paper's coarsest 2D drop as cases/oscillating_drop_2d.toml runs it (810 particles,
-  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured +0.52 % with the case
-  // file's relaxed start (-0.34 % from the packing itself; +1.21 % from it with a gas at three
-  // quarters of the Laplace pressure instead of seven eighths, +1.15 % with no gas); 7 s in
-  // ctest on this 2-core machine.
+  // aspect ratio 1.1, sigma = 2.5), one period of 13.0 ms. Measured +1.57 % against Rayleigh
+  // (491.72 against 484.14 rad/s; the report's 30 ms run of the same case has this period at
+  // +1.58 %).
   const auto m = testing::measure_case_file_mode_two<2>("oscillating_drop_2d.toml", 0.0135);
   EXPECT_NEAR(m.rel_error, 0.0, 0.03);
 }
@@ -62,11 +68,12 @@ TEST(DropDynamics, ViscousDropDampsAsTheExactTheory2d) {
   // cases/oscillating_drop_2d.toml (R/dx = 16) at Ohnesorge numbers 0.01 and 0.1, 30 ms: the
   // damping and the frequency against the exact linear theory of the viscous drop (theory.hpp),
   // not Lamb's limit, which is 5 % and 21 % above it here. The targets are 15 % on the damping
-  // and 1 % on omega. Measured with the program's method: at Oh = 0.01 omega +0.5 % from the
-  // exact and the damping 1.86 of it, which is NOT the target (the numerical part of the
-  // damping, docs/method.md); at Oh = 0.1 the damping 0.997 of the exact and omega +1.8 %
-  // from it, NOT the target either. The bounds below hold the method where it stands so that
-  // a change that makes it worse fails; 15 s each on this 2-core machine.
+  // and 1 % on omega. Measured with the program's method: at Oh = 0.01 omega +0.89 % from the
+  // exact (488.02 against 483.73 rad/s) and the damping 1.82 of it (13.7 against 7.54 1/s),
+  // which is NOT the target (the numerical part of the damping, docs/method.md); at Oh = 0.1
+  // the damping 1.01 of the exact (65.9 against 65.19 1/s) and omega +1.40 % from it (478.11
+  // against 471.50), NOT the target either. The bounds below hold the method where it stands
+  // so that a change that makes it worse fails.
   const double mu_per_oh = std::sqrt(1000.0 * 2.5 * 4.0e-3);
   struct Bound {
     double oh, damping_low, damping_high, omega;
@@ -81,11 +88,9 @@ TEST(DropDynamics, ViscousDropDampsAsTheExactTheory2d) {
 }
 
 TEST(DropDynamics, DetectionOncePerStepKeepsTheFrequencyOfDetectionPerEvaluation2d) {
-  // The 798-particle drop's period both ways: [surface] detection = "per_step" (its case
-  // file's) runs half the coverage tests and must not move omega by more than 0.1 % (measured
-  // 486.67 rad/s both ways with the case file's relaxed start; 482.46 both ways from the
-  // packing itself; 489.96 both ways at a quarter of the Laplace pressure inside; 489.70
-  // against 489.65 with no gas).
+  // The 798-particle drop's period both ways: [surface] detection = "per_step" (the method's)
+  // runs half the coverage tests and must not move omega by more than 0.1 % (measured 491.72
+  // rad/s both ways, the damping 5.06 and 5.04 1/s).
   Case c = read_shipped_case("oscillating_drop_2d.toml");
   c.surface.detection = "per_step";
   const auto once = measure_mode_two<2>(c, 0.0135);
@@ -99,12 +104,9 @@ TEST(DropDynamics, DetectionOncePerStepKeepsTheFrequencyOfDetectionPerEvaluation
 TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
   // cases/cube_drop_3d.toml at twice its spacing (12^3 = 1728 particles, side 6 mm), 4 ms:
   // more than the linear n = 4 period (3.4 ms at this size; the large first swing is slower,
-  // its kinetic energy peaking at 0.6 ms and again near 2.9 ms). Measured on this
-  // machine: largest speed 1.89 m/s, last / first third kinetic-energy peak 0.58 (0.49 before
-  // the 3D fit's face tests kept the axes' symmetry), volume drift 0.06 %, no particle off,
-  // about 50 s. With the case file's previous set (summation density with Shepard on the
-  // surface, the paper's frame and coverage radius) the corners come apart: 24 m/s, kinetic
-  // energy x4 by 4 ms.
+  // its kinetic energy peaking at 0.6 ms and again near 2.9 ms). Measured: largest speed
+  // 2.16 m/s, last / first third kinetic-energy peak 0.618, volume drift 0.052 %, no particle
+  // off.
   Case c = read_shipped_case("cube_drop_3d.toml");
   c.discretization.spacing = 5.0e-4;
   c.bodies[0].size = {6.0e-3, 6.0e-3, 6.0e-3};
@@ -139,10 +141,9 @@ TEST(DropDynamics, ReducedCubeFromItsCaseFileStaysWholeAndSettles) {
 TEST(DropDynamics, ReducedCubeKeepsTheSymmetryOfItsAxes) {
   // The cube's lattice is the same under any swap of the axes, so its second moments and
   // extents must stay equal along x, y and z but for round-off. Where a surface neighbour's
-  // normal is exactly perpendicular (a face against the next face of an edge), the 3D fit's
-  // face tests once went either way by round-off: 4.4e-5 apart after 20 steps. Measured now:
-  // 7e-15 (the full cube keeps its moments 1e-15 apart through 0.9 ms, until round-off grown
-  // in its corner jets takes over: docs/validation.md, twenty-second stop).
+  // normal is exactly perpendicular (a face against the next face of an edge), a 3D fit whose
+  // face tests went either way by round-off would break it (4.4e-5 apart after 20 steps).
+  // Measured: moments 4.7e-15 apart, extents equal.
   Case c = read_shipped_case("cube_drop_3d.toml");
   c.discretization.spacing = 5.0e-4;
   c.bodies[0].size = {6.0e-3, 6.0e-3, 6.0e-3};
