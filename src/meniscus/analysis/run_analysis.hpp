@@ -89,8 +89,8 @@ struct RunAnalysis {
   // The same fit over each whole period of the window in turn (period 2 pi / fit->omega, from
   // the window's start; none when the window holds fewer than two). omega wanders from period
   // to period by far more than fit->omega_sigma, the least-squares uncertainty that takes the
-  // residual for white noise (docs/validation.md, ninth stop): the spread is the honest measure
-  // of how well one run fixes omega.
+  // residual for white noise: the spread is the honest measure of how well one run fixes
+  // omega.
   struct PeriodFit {
     double from = 0.0, to = 0.0;  // s
     double omega = 0.0;           // rad/s

@@ -60,10 +60,10 @@ inline constexpr double kOneMethodFrequencyTolerance = 0.01;
 inline constexpr double kEnergyRiseTolerance = 0.01;
 
 // Throughputs behind the time estimates: particle-steps per second on one core of the machine
-// the report was developed on, with surface tension on, two runs at a time. Measured over the
-// full report of 2026-12-20 (docs/performance.md, fourteenth stop of issue 4; the case files
-// but the square's detect once per step): 8.9e5 over the 2D runs, 9.7e4 over the 3D ones
-// (7.1e4-7.6e4 for the collisions, 9.7e4 the cube, 1.2e5 the drops), rounded down.
+// the report was developed on (2-core AMD EPYC, Debian 12, GCC 12 Release), with surface
+// tension on, two runs at a time, measured over a full report with detection once per step:
+// 8.9e5 over the 2D runs, 9.7e4 over the 3D ones (7.1e4-7.6e4 for the collisions, 9.7e4 the
+// cube, 1.2e5 the drops), rounded down.
 inline constexpr double kParticleStepsPerSecond2d = 8.5e5;
 inline constexpr double kParticleStepsPerSecond3d = 9.5e4;
 
