@@ -4,8 +4,8 @@
 # short 2-thread runs with Archer loaded (it tells TSan about OpenMP's barriers and reductions):
 # the 2D and 3D drops and collisions of cases/ with surface tension, the 3D ones coarsened, with
 # options set so that every parallel loop runs (both methods, and so both densities and both
-# surface deltas, the three reconstructions, the adaptive step, a short relaxation, artificial stress,
-# the angular correction).
+# surface deltas, the three reconstructions, the adaptive step, a short relaxation, artificial
+# stress, the angular correction).
 # Exit 1 on the first race.
 #   bash scripts/tsan.sh [STEPS]      (default 60 steps per run: past the reordering at step 50)
 set -euo pipefail

@@ -344,7 +344,7 @@ void relaxation_decay(const DiagnosticsTable& t, const Case& c, PaperRunResult& 
   const KineticEnergy& k = r.kinetic;
   d.viscosity = c.fluid.viscosity;
   const double volume = t.column("volume").front();
-  if (!(volume > 0.0) || !(c.fluid.density > 0.0)) return;
+  if (!(volume > 0.0)) return;
   d.radius = equivalent_radius(c.dimension, volume);
   const double nu = c.fluid.viscosity / c.fluid.density;
   d.mode4_rate = lamb_damping_rate(c.dimension, 4, nu, d.radius);
@@ -1114,9 +1114,9 @@ void md_speeds(std::string& md, const PaperRunResult& r, const char* figures) {
       md += fmt::format("| {:g} | not reached | - | {:g} | - | - |\n", 1e3 * s.time, s.paper);
       continue;
     }
-    const double rms = i < r.rms_speeds.size() ? r.rms_speeds[i].value : kNaN;
     md += fmt::format("| {:g} | {:.3f} | {:.3g} | {:g} | {:.2f} | {} |\n", 1e3 * s.time,
-                      1e3 * s.row_time, s.value, s.paper, s.value / s.paper, num(rms, "{:.3g}"));
+                      1e3 * s.row_time, s.value, s.paper, s.value / s.paper,
+                      num(r.rms_speeds[i].value, "{:.3g}"));
   }
   md += "\nThe rms speed is sqrt(2 KE / M), the flow's own scale beside the fastest particle's.\n\n";
 }
