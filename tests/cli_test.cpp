@@ -2,6 +2,8 @@
 // written), `check` on every shipped case, and a short run whose outputs are read back.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -196,6 +198,16 @@ TEST_F(Cli, RunWritesEveryOutput) {
                           "\"volume_drift\"", "\"version\"", "\"git_revision\"", "\"status\": \"complete\""}) {
     EXPECT_NE(summary.str().find(key), std::string::npos) << key;
   }
+  // The sound speed as given, the scales it is judged by, the largest Mach number of the rows.
+  const auto json = nlohmann::json::parse(summary.str());
+  const auto& sound = json.at("sound_speed");
+  EXPECT_EQ(sound.at("value").get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(sound.at("body_speed").get<double>(), 0.1);  // velocity = [0.1, 0.0]
+  EXPECT_EQ(sound.at("capillary_speed").get<double>(), 0.0);    // no surface tension
+  EXPECT_GE(sound.at("max_mach").get<double>(), 0.1 / 20.0);
+  EXPECT_LT(sound.at("max_mach").get<double>(), 0.1);
+  EXPECT_NE(o.output.find("sound speed 20 m/s; speed scales: the bodies' 0.1 m/s"), std::string::npos)
+      << o.output;
   const Outcome again = run_meniscus("check " + shell_quote((out / "case.toml").string()));
   EXPECT_EQ(again.exit_code, kExitOk) << again.output;
   EXPECT_NE(again.output.find("fluid.viscosity = 0.002"), std::string::npos) << again.output;
