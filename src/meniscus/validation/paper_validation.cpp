@@ -1029,8 +1029,9 @@ void md_resolution(std::string& md, const PaperValidation& v) {
   if (!has_group(v, "resolution_2d")) return;
   const auto runs = resolution_results(v);
   md += "## Resolution study: one 2D drop at R/dx = 16, 32 and 64\n\n";
-  md += "The shipped 2D drop (sigma 2.5 N/m, mu 1e-3 Pa s, c 20 m/s, aspect ratio 1.1) at three "
-        "spacings, each halving the last (the R/dx = 64 run is frequency_2d_12878's). The "
+  md += "The shipped 2D drop (sigma 2.5 N/m, mu 1e-3 Pa s, aspect ratio 1.1) at three spacings, "
+        "each halving the last (the R/dx = 64 run is frequency_2d_12878's), each with the sound "
+        "speed derived at its spacing, 10 sqrt(sigma / (rho dx)) (31.6, 44.7 and 63.2 m/s). The "
         "reference is the exact linear theory of the viscous drop (docs/method.md); the observed "
         "order is log(|e_coarse| / |e_fine|) / log 2. The equivalent viscosity is the viscosity "
         "at which the exact theory decays as fast as the fit: at water's viscosity nearly all of "
