@@ -62,9 +62,6 @@ std::string analysis_text(const std::string& dir, const RunAnalysis& a) {
   row("  relative error against it", a.rel_error_inviscid(), nan, "");
   row("equivalent radius (of V0)", a.radius, nan, "m");
   row("  of M0 / rho0", a.radius_from_mass, nan, "m");
-  row("sound speed", a.sound_speed, nan, "m/s");
-  row("  largest speed", a.max_speed, nan, "m/s");
-  row("  Mach number, largest speed / c", a.max_mach, nan, "");
   row("max aspect ratio", a.max_aspect_ratio, nan, "");
   row("  at time", a.max_aspect_ratio_time, nan, "s");
   row("mass drift, max |M/M0 - 1|", a.mass_drift, nan, "");

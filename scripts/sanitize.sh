@@ -7,7 +7,7 @@
 # and the suite took 20 min with them, 11 without): the long physics runs below, which repeat
 # the time step that the short conservation, surface-force and static-drop tests run here too.
 #   DropDynamics.ModeTwoFrequency*            one period or more of an oscillating drop, 2D and 3D
-#   DropDynamics.PaperOscillatingDrop798*     two periods of the paper's 798-particle drop
+#   DropDynamics.PaperOscillatingDrop798*     one period of the paper's 798-particle drop
 #   DropDynamics.ViscousDropDampsAsTheExactTheory2d  two 30 ms runs of that drop
 #   DropDynamics.StaticDropHoldsTheLaplacePressure3d
 #   EnergyBudget.SurfaceForceDoesNoMoreWorkThanTheMergerReleases3d

@@ -2,7 +2,6 @@
 // overrides, and one test per class of bad input checking the CaseError's file, key and reason.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -186,35 +185,6 @@ TEST(CaseDefaults, FilledInWhenAbsent) {
   EXPECT_FALSE(c.wants("csv"));
 }
 
-TEST(CaseDefaults, SoundSpeedDerivedFromTheCaseScales) {
-  // Not given (or 0): ten times the larger of the bodies' fastest point and the capillary speed
-  // at the particle scale sqrt(sigma / (rho dx)) (sound_speed.hpp). A given value is kept.
-  const std::string at_rest = replace(replace(minimal_case(), "sound_speed = 20.0\n", ""),
-                                      "density = 1000.0", "density = 800.0\nsurface_tension = 0.5");
-  const auto c_of = [](const std::string& text) { return read_case_text(text, "t.toml").fluid.sound_speed; };
-  const double capillary = std::sqrt(0.5 / (800.0 * 2.5e-4));  // 1.58 m/s
-  EXPECT_DOUBLE_EQ(c_of(at_rest), 10.0 * capillary);
-  EXPECT_DOUBLE_EQ(c_of(replace(at_rest, "surface_tension = 0.5", "surface_tension = 0.5\nsound_speed = 0")),
-                   10.0 * capillary);
-  EXPECT_DOUBLE_EQ(c_of(replace(at_rest, "surface_tension = 0.5", "surface_tension = 0.5\nsound_speed = 7")),
-                   7.0);
-  // Translation (|(3, 4)| = 5 m/s), spin (1000 rad/s at the rim, 2 mm out) and strain.
-  EXPECT_DOUBLE_EQ(c_of(at_rest + "velocity = [3.0, 4.0]\n"), 50.0);
-  EXPECT_DOUBLE_EQ(c_of(at_rest + "angular_velocity = -1000.0\n"), 20.0);
-  EXPECT_DOUBLE_EQ(c_of(at_rest + "strain_rate = 1500.0\n"), 30.0);
-  // A rectangle reaches half its diagonal: 0.5 |(6, 8)| mm = 5 mm, at 1000 rad/s 5 m/s.
-  const std::string spinning_rectangle = replace(
-      at_rest, "shape = \"circle\"\ncenter = [0.0, 0.0]\nradius = 2e-3",
-      "shape = \"rectangle\"\ncenter = [0.0, 0.0]\nsize = [6e-3, 8e-3]\nangular_velocity = 1000.0");
-  EXPECT_DOUBLE_EQ(c_of(spinning_rectangle), 50.0);
-  // The fastest body decides.
-  EXPECT_DOUBLE_EQ(c_of(at_rest + "velocity = [1.0, 0.0]\n[[body]]\nshape = \"circle\"\n"
-                                  "center = [1e-2, 0.0]\nradius = 1e-3\nvelocity = [-6.0, 0.0]\n"),
-                   60.0);
-  expect_error(replace(minimal_case(), "sound_speed = 20.0\n", ""), "fluid.sound_speed",
-               {"nothing to derive it from", "no surface tension and no body moves"});
-}
-
 TEST(CaseDefaults, SchemaDefaultsAreTheDefaultBuiltCase) {
   // The reader takes an absent key's value from a default-built Case (with the method's
   // choices for its dimension): every default the schema shows must be that Case's own.
@@ -388,7 +358,7 @@ TEST(CaseErrors, WrongType) {
 }
 
 TEST(CaseErrors, MissingRequiredKey) {
-  expect_error(replace(minimal_case(), "density = 1000.0", ""), "fluid.density",
+  expect_error(replace(minimal_case(), "sound_speed = 20.0", ""), "fluid.sound_speed",
                {"required key missing"});
   expect_error(replace(minimal_case(), "radius = 2e-3", ""), "body[0].radius",
                {"required key missing", "circle"});
@@ -403,7 +373,7 @@ TEST(CaseErrors, OutOfRange) {
   expect_error(replace(minimal_case(), "spacing = 2.5e-4", "spacing = 0"), "discretization.spacing",
                {"must be > 0 (got 0)"});
   expect_error(replace(minimal_case(), "sound_speed = 20.0", "sound_speed = -20"),
-               "fluid.sound_speed", {"must be >= 0 (got -20)"});
+               "fluid.sound_speed", {"must be > 0 (got -20)"});
   expect_error(replace(minimal_case(), "sound_speed = 20.0", "sound_speed = nan"),
                "fluid.sound_speed", {"must be finite"});
   expect_error(minimal_case() + "[output]\nformats = [\"gif\"]\n", "output.formats",

@@ -2,8 +2,6 @@
 // written), `check` on every shipped case, and a short run whose outputs are read back.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -101,12 +99,10 @@ TEST_F(Cli, BadInputIsRefusedWithFileKeyAndReason) {
       {"unknown key in a body", with(good, "radius = 1.5e-3", "radius = 1.5e-3\nradiuss = 1.0"), "",
        "body[0].radiuss", "unknown key"},
       {"wrong type", with(good, "sound_speed = 20.0", "sound_speed = \"fast\""), "", "fluid.sound_speed", "expected"},
-      {"missing required key", with(good, "density = 1000.0", ""), "", "fluid.density", "missing"},
-      {"no sound speed to derive", with(with(good, "sound_speed = 20.0", ""), "velocity = [0.1, 0.0]", ""), "",
-       "fluid.sound_speed", "nothing to derive it from"},
+      {"missing required key", with(good, "sound_speed = 20.0", ""), "", "fluid.sound_speed", "missing"},
       {"non-positive density", with(good, "density = 1000.0", "density = -1.0"), "", "fluid.density", "> 0"},
       {"non-positive spacing", with(good, "spacing = 2.5e-4", "spacing = 0.0"), "", "discretization.spacing", "> 0"},
-      {"negative sound speed", with(good, "sound_speed = 20.0", "sound_speed = -1.0"), "", "fluid.sound_speed", ">= 0"},
+      {"non-positive sound speed", with(good, "sound_speed = 20.0", "sound_speed = 0.0"), "", "fluid.sound_speed", "> 0"},
       {"dimension not 2 or 3", with(good, "dimension = 2", "dimension = 4"), "", "dimension", "2 or 3"},
       {"vector of the wrong length", with(good, "center = [0.0, 0.0]", "center = [0.0, 0.0, 0.0]"), "",
        "body[0].center", "2"},
@@ -198,16 +194,6 @@ TEST_F(Cli, RunWritesEveryOutput) {
                           "\"volume_drift\"", "\"version\"", "\"git_revision\"", "\"status\": \"complete\""}) {
     EXPECT_NE(summary.str().find(key), std::string::npos) << key;
   }
-  // The sound speed as given, the scales it is judged by, the largest Mach number of the rows.
-  const auto json = nlohmann::json::parse(summary.str());
-  const auto& sound = json.at("sound_speed");
-  EXPECT_EQ(sound.at("value").get<double>(), 20.0);
-  EXPECT_DOUBLE_EQ(sound.at("body_speed").get<double>(), 0.1);  // velocity = [0.1, 0.0]
-  EXPECT_EQ(sound.at("capillary_speed").get<double>(), 0.0);    // no surface tension
-  EXPECT_GE(sound.at("max_mach").get<double>(), 0.1 / 20.0);
-  EXPECT_LT(sound.at("max_mach").get<double>(), 0.1);
-  EXPECT_NE(o.output.find("sound speed 20 m/s; speed scales: the bodies' 0.1 m/s"), std::string::npos)
-      << o.output;
   const Outcome again = run_meniscus("check " + shell_quote((out / "case.toml").string()));
   EXPECT_EQ(again.exit_code, kExitOk) << again.output;
   EXPECT_NE(again.output.find("fluid.viscosity = 0.002"), std::string::npos) << again.output;

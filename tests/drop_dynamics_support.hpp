@@ -15,7 +15,6 @@
 
 #include "meniscus/analysis/damped_fit.hpp"
 #include "meniscus/analysis/theory.hpp"
-#include "meniscus/case/sound_speed.hpp"
 #include "meniscus/setup/fill.hpp"
 #include "meniscus/sim/relax.hpp"
 #include "meniscus/sim/simulation.hpp"
@@ -34,7 +33,7 @@ inline Case surface_drop_case(int dim, double radius, double dx, double aspect =
   c.source = "<test>";
   c.name = "drop";
   c.dimension = dim;
-  c.fluid = {1000.0, 1.0e-3, 0.0, sigma};
+  c.fluid = {1000.0, 1.0e-3, 20.0, sigma};
   c.discretization.spacing = dx;
   c.time.end = 1.0;
   BodySpec b;
@@ -54,7 +53,6 @@ inline Case surface_drop_case(int dim, double radius, double dx, double aspect =
     b.semi_axes = {a, o, o};
   }
   c.bodies = {b};
-  c.fluid.sound_speed = sound_speed_scales(c).sound_speed();  // as the case reader derives it
   apply_method_preset(c);  // the method's choices for this dimension
   return c;
 }

@@ -229,23 +229,22 @@ TEST(EnergyBudget, ViscousWorkIsTheDecayOfAGaussianVortex3d) {
 }
 
 // An elliptic viscous drop with surface tension (aspect 1.5, mu = 0.05 Pa s, the program's
-// method without its density diffusion, a term outside the exchange), 0.94 ms (474 steps) from
+// method without its density diffusion, a term outside the exchange), 300 steps (0.94 ms) from
 // rest as it starts to round. The pair terms of Eq 3 and the continuity density exchange
 // kinetic and compression energy exactly, and shifting moves no velocity or density, so the
 // scheme conserves kinetic + compression - surface_work - viscous_work, to the integrator's error:
-// measured 1.5e-4 of the surface work, where W_v is 7.3 % of it. The full balance,
-// total_energy - viscous_work, holds only as far as the surface force's work is the fall of the
-// measured surface energy: it is off by 2.2 % of the surface work (the force does 8.41e-4 J/m
-// for 8.23e-4 J/m released), which is the surface force's own budget (the tests above), not
-// asserted here.
+// measured 2.1e-4 of the surface work (2.3e-5 at half the step, the same without shifting),
+// where W_v is 8.0 % of it. The full balance, total_energy - viscous_work, holds only as far as
+// the surface force's work is the fall of the measured surface energy: it is off by 28 % of the
+// surface work (the force does 1.25e-3 J/m for 0.90e-3 J/m released), which is the surface
+// force's own budget (the tests above), not asserted here.
 TEST(EnergyBudget, ViscousDropWithSurfaceTensionKeepsItsMechanicalBudget2d) {
   Case c = surface_drop_case(2, 2e-3, 2.5e-4, 1.5);
   c.fluid.viscosity = 0.05;
   c.discretization.density_diffusion = 0.0;
   Simulation<2> sim(c, fill_bodies<2>(c));
   const auto d0 = sim.diagnostics();
-  const double end = 9.375e-4;
-  while (sim.time() < end * (1.0 - 1e-12)) sim.step(end);
+  for (int k = 0; k < 300; ++k) sim.step();
   const auto d = sim.diagnostics();
   const double mechanical = (d.kinetic_energy + d.compression_energy) -
                             (d0.kinetic_energy + d0.compression_energy) - d.surface_work -

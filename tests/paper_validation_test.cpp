@@ -499,12 +499,6 @@ TEST(PaperReport, TablesFromSyntheticRunsWithAFailedOne) {
                                 8.0 / g.analysis->damping_rate_viscous)),
             std::string::npos)
       << md;
-  // The runs table: the sound speed the case derived and the record's largest speed over it.
-  const double c = 10.0 * std::sqrt(analysis_test::SyntheticRun::kSurfaceTension /
-                                    (analysis_test::SyntheticRun::kDensity * 2.5e-4));
-  EXPECT_NEAR(g.analysis->sound_speed, c, 1e-12 * c);
-  EXPECT_NEAR(g.analysis->max_mach, 0.2 / c, 1e-12);
-  EXPECT_NE(md.find(fmt::format("| {:.3g} | {:.3f} |", c, 0.2 / c)), std::string::npos) << md;
   // Its two whole periods, each fitted alone, at the planted omega.
   const double signed_error = 470.0 / g.analysis->omega_theory - 1.0;
   EXPECT_NE(md.find(fmt::format("| {:+.4f} | {:+.4f} / {:+.4f} |", signed_error, signed_error,

@@ -143,12 +143,10 @@ class Restart : public ::testing::Test {
   fs::path dir_;
 };
 
-// The built-in 2D square drop (sigma = 2.5 N/m, shifting on, reordering every 50 steps) with
-// the sound speed given as 50 m/s, so that the schedules fall on whole steps of 1.25 us:
+// The built-in 2D square drop (sigma = 2.5 N/m, shifting on, reordering every 50 steps),
 // 480 steps, frames every 120 steps, checkpoints off the frame schedule.
 const std::string k2d =
-    "--threads 1 -q --set fluid.sound_speed=50 --set time.end=6e-4 --set output.every=1.5e-4 "
-    "--set 'output.formats=[\"vtu\",\"csv\",\"png\"]'";
+    "--threads 1 -q --set time.end=6e-4 --set output.every=1.5e-4 --set 'output.formats=[\"vtu\",\"csv\",\"png\"]'";
 
 TEST_F(Restart, ResumedRunIsBitwiseTheUninterruptedOne2d) {
   const auto whole = run_meniscus("run " + k2d +

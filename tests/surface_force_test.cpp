@@ -238,9 +238,6 @@ double collision_momentum_drift(const std::string& correction) {
   Case c = drop_case(Dim, 1.5e-3, 0.25);
   c.discretization.spacing = 2.5e-4;
   c.fluid.viscosity = 0.1;
-  // Given, not derived: at the derived 10 m/s (sigma = 0.25) the paper's method, which this
-  // test runs, sends a particle past the sound speed at step 393 in 2D.
-  c.fluid.sound_speed = 20.0;
   c.surface.momentum_correction = correction;
   BodySpec a = c.bodies[0];
   a.center.assign(Dim, 0.0);

@@ -105,11 +105,6 @@ struct RunAnalysis {
   // sigma / rho as the theory's). NaN otherwise, with a note when the case has such a drop.
   double initial_aspect_ratio = std::numeric_limits<double>::quiet_NaN();
   double omega_inviscid = std::numeric_limits<double>::quiet_NaN();  // rad/s
-  // The weak compressibility: the case's sound speed, the largest max_speed of the record and
-  // their ratio (the run's Mach number, at most 0.1 for a density within 1 %).
-  double sound_speed = 0.0;  // m/s
-  double max_speed = 0.0;    // m/s
-  double max_mach = 0.0;
   // Shape and conservation over the whole record.
   double max_aspect_ratio = 0.0;         // largest extent / smallest extent, max over rows
   double max_aspect_ratio_time = 0.0;    // s

@@ -23,7 +23,7 @@ class CaseError : public std::runtime_error {
 struct FluidParams {
   double density = 1000.0;        // rho0, kg/m^3
   double viscosity = 1.0e-3;      // dynamic, Pa s
-  double sound_speed = 0.0;       // c, m/s; 0: derived by the reader (sound_speed.hpp)
+  double sound_speed = 20.0;      // c, m/s
   double surface_tension = 0.0;   // sigma, N/m
 
   friend bool operator==(const FluidParams&, const FluidParams&) = default;

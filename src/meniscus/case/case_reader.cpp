@@ -15,7 +15,6 @@
 
 #include "meniscus/case/case_schema.hpp"
 #include "meniscus/case/default_case.hpp"
-#include "meniscus/case/sound_speed.hpp"
 #include "meniscus/setup/fill.hpp"
 
 namespace meniscus {
@@ -367,16 +366,6 @@ Case Reader::build(const toml::table& root) const {
     fail("discretization.density_diffusion_form",
          "\"corrected\" needs discretization.density_diffusion > 0 (got 0: no diffusion to "
          "correct)");
-  }
-  // Not given (0): ten times the largest of the case's speed scales (sound_speed.hpp).
-  if (c.fluid.sound_speed == 0.0) {
-    const SoundSpeedScales scales = sound_speed_scales(c);
-    if (!(scales.largest() > 0.0)) {
-      fail("fluid.sound_speed",
-           "not given, and there is nothing to derive it from: no surface tension and no body "
-           "moves (give it: at least 10 times the fastest flow expected)");
-    }
-    c.fluid.sound_speed = scales.sound_speed();
   }
   // The guard box: both corners or neither, the lower below the upper on every axis.
   if (c.domain.has_box()) {

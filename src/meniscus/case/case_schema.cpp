@@ -82,12 +82,10 @@ std::vector<KeySpec> build_schema() {
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.fluid.viscosity; }});
   add({.path = "fluid.sound_speed",
        .type = T::kFloat,
-       .presence = P::kDefault,
-       .default_value = 0.0,
-       .lower = at_least(0),
+       .presence = P::kRequired,
+       .lower = above(0),
        .unit = "m/s",
-       .description = "artificial sound speed c in p = c^2 (rho - rho0) (Eq 5); 0: derived, 10x "
-                      "the largest of the bodies' speeds and sqrt(sigma / (rho dx))",
+       .description = "artificial sound speed c in p = c^2 (rho - rho0) (Eq 5); >= 10x flow speed",
        .set = [](Case& c, std::size_t, const KeyValue& v) { c.fluid.sound_speed = as_float(v); },
        .get = [](const Case& c, std::size_t) -> KeyValue { return c.fluid.sound_speed; }});
   add({.path = "fluid.surface_tension",

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <stdexcept>
 
 #include "meniscus/case/case.hpp"
 
@@ -37,11 +36,6 @@ TimeStepLimits time_step_limits(const Case& c) {
   const double rho0 = c.fluid.density;
   const double nu = c.fluid.viscosity / rho0;
   const double sigma = c.fluid.surface_tension;
-  // 0 means "derive it", which the case reader does (case/sound_speed.hpp); a Case built in
-  // code must do it too.
-  if (!(c.fluid.sound_speed > 0.0)) {
-    throw std::invalid_argument("time_step_limits: the case's sound speed is not set (0)");
-  }
   TimeStepLimits limits{};
   limits.cfl = c.time.cfl * h / c.fluid.sound_speed;
   limits.viscous = nu > 0.0 ? c.time.viscous * h * h / nu : kInf;

@@ -47,8 +47,7 @@ double relaxation_time(const Case& c) {
 }
 
 long relaxation_steps(const Case& c) {
-  // The loop's own end test (relax_bodies): a duration of a whole number of steps is that many.
-  return static_cast<long>(std::ceil(relaxation_time(c) * (1.0 - 1e-12) / time_step_limits(c).dt()));
+  return static_cast<long>(std::ceil(relaxation_time(c) / time_step_limits(c).dt()));
 }
 
 double relaxation_speed_tolerance(const Case& c) {

@@ -16,7 +16,6 @@
 #include <optional>
 
 #include "meniscus/case/case_reader.hpp"
-#include "meniscus/case/sound_speed.hpp"
 #include "meniscus/core/version.hpp"
 #include "meniscus/integration/time_step.hpp"
 #include "meniscus/io/atomic_file.hpp"
@@ -121,19 +120,6 @@ void log_fill(const Case& c, const FillReport& fill, const RelaxReport& relax) {
                    relax.tolerance);
     }
   }
-}
-
-void log_sound_speed(const Case& c) {
-  const SoundSpeedScales s = sound_speed_scales(c);
-  const std::string below =
-      c.fluid.sound_speed < s.sound_speed() * (1.0 - 1e-9)
-          ? fmt::format(" (given, below the {:.4g} m/s that keeps the density within 1 %)",
-                        s.sound_speed())
-          : "";
-  std::fprintf(stderr,
-               "sound speed %.4g m/s%s; speed scales: the bodies' %.3g m/s, the capillary speed "
-               "at the particle scale sqrt(sigma / (rho dx)) %.3g m/s\n",
-               c.fluid.sound_speed, below.c_str(), s.body_speed, s.capillary_speed);
 }
 
 nlohmann::json fill_json(const Case& c, const FillReport& fill) {
@@ -400,11 +386,6 @@ class RunDriver {
                                       {"forces", st.forces},
                                       {"integration", st.integration}};
     summary.extra["relaxation"] = relax_;
-    const SoundSpeedScales scales = sound_speed_scales(c_);
-    summary.extra["sound_speed"] = {{"value", c_.fluid.sound_speed},
-                                    {"body_speed", scales.body_speed},
-                                    {"capillary_speed", scales.capillary_speed},
-                                    {"max_mach", max_speed_ / c_.fluid.sound_speed}};
     write_summary_json(dir_ / "summary.json", summary);
   }
 
@@ -416,10 +397,7 @@ class RunDriver {
   }
 
  private:
-  void write_diagnostics() {
-    max_speed_ = std::max(max_speed_, sim_.diagnostics().max_speed);
-    diagnostics_->append(diagnostics_csv_row<Dim>(sim_.diagnostics()));
-  }
+  void write_diagnostics() { diagnostics_->append(diagnostics_csv_row<Dim>(sim_.diagnostics())); }
 
   void write_frame() {
     const std::string number = fmt::format("{:06d}", frame_);
@@ -521,7 +499,6 @@ class RunDriver {
   double next_frame_ = 0.0;
   double next_checkpoint_ = 0.0;
   long resumed_from_ = -1;
-  double max_speed_ = 0.0;  // the largest max_speed of the rows this process wrote
   nlohmann::json branched_from_;  // null unless a branch
 };
 
@@ -543,10 +520,7 @@ RunResult run(const Case& c, const RunOptions& options) {
   FillReport fill;
   ParticleStore<Dim> initial = fill_bodies<Dim>(c, &fill);
   const RelaxReport relax = relax_bodies<Dim>(c, initial);
-  if (options.progress != ProgressMode::kQuiet) {
-    log_sound_speed(c);
-    log_fill(c, fill, relax);
-  }
+  if (options.progress != ProgressMode::kQuiet) log_fill(c, fill, relax);
   const fs::path& dir = options.out_dir;
   make_directory(dir);
   const RunFolderLock lock(dir);

@@ -1029,9 +1029,8 @@ void md_resolution(std::string& md, const PaperValidation& v) {
   if (!has_group(v, "resolution_2d")) return;
   const auto runs = resolution_results(v);
   md += "## Resolution study: one 2D drop at R/dx = 16, 32 and 64\n\n";
-  md += "The shipped 2D drop (sigma 2.5 N/m, mu 1e-3 Pa s, aspect ratio 1.1) at three spacings, "
-        "each halving the last (the R/dx = 64 run is frequency_2d_12878's), each with the sound "
-        "speed derived at its spacing, 10 sqrt(sigma / (rho dx)) (31.6, 44.7 and 63.2 m/s). The "
+  md += "The shipped 2D drop (sigma 2.5 N/m, mu 1e-3 Pa s, c 20 m/s, aspect ratio 1.1) at three "
+        "spacings, each halving the last (the R/dx = 64 run is frequency_2d_12878's). The "
         "reference is the exact linear theory of the viscous drop (docs/method.md); the observed "
         "order is log(|e_coarse| / |e_fine|) / log 2. The equivalent viscosity is the viscosity "
         "at which the exact theory decays as fast as the fit: at water's viscosity nearly all of "
@@ -1318,19 +1317,16 @@ void md_runs(std::string& md, const PaperValidation& v) {
   md += fmt::format(
       "Each a child `meniscus run CASE --set ... --out {}/NAME --threads 1 --quiet`, "
       "its output in NAME/log.txt; at most {} at a time. Estimated cost from {:.3g} "
-      "(2D) and {:.3g} (3D) particle-steps/s per core. c is the run's sound speed (derived from "
-      "the case's scales, docs/method.md), Mach its record's largest speed over c.\n\n",
+      "(2D) and {:.3g} (3D) particle-steps/s per core.\n\n",
       v.runs_dir.generic_string(), v.jobs, kParticleStepsPerSecond2d, kParticleStepsPerSecond3d);
   md +=
-      "| run | case | --set | particles | c (m/s) | Mach | steps | end (ms) | est. (s) | wall (s) | "
-      "status | revision |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
+      "| run | case | --set | particles | steps | end (ms) | est. (s) | wall (s) | status | "
+      "revision |\n|---|---|---|---:|---:|---:|---:|---:|---|---|\n";
   for (const PaperRunResult& r : v.runs) {
-    const RunAnalysis* a = r.analysis ? &*r.analysis : nullptr;
-    md += fmt::format("| {} | {} | `{}` | {} | {} | {} | {} | {:g} | {:.0f} | {} | {} | {} |\n",
-                      r.spec.name, r.spec.case_file.filename().string(),
+    md += fmt::format("| {} | {} | `{}` | {} | {} | {:g} | {:.0f} | {} | {} | {} |\n", r.spec.name,
+                      r.spec.case_file.filename().string(),
                       md_cell(fmt::format("{}", fmt::join(r.spec.overrides, " "))),
                       r.particles > 0 ? fmt::format("{}", r.particles) : "-",
-                      a ? num(a->sound_speed, "{:.3g}") : "-", a ? num(a->max_mach, "{:.3f}") : "-",
                       r.steps > 0 ? fmt::format("{}", r.steps) : "-", 1e3 * r.spec.end_time,
                       r.spec.estimated_seconds(), num(r.wall_seconds, "{:.0f}"),
                       md_cell(run_status(r)), r.git_revision.empty() ? "-" : r.git_revision);
