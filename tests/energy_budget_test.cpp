@@ -70,8 +70,9 @@ TEST(EnergyBudget, NoSurfaceWorkWithoutSurfaceTension) {
 // energy; the surface force may convert it to motion, not make more. With the paper's coverage
 // radius (r = h, --set surface.detection_radius=1; measured at 20 m/s) this run fails all three
 // bounds: the surface force does 1.0e-4 J while only 7.8e-6 J is released (packing holes inside
-// the drops flagged as surface, Eq 7 acting on them), and the kinetic energy reaches 1.05e-4 J. With the case file's
-// r = 1.3 h and 80 m/s: 7.28e-5 J of work against 7.26e-5 J released, kinetic energy 9.89e-5 J.
+// the drops flagged as surface, Eq 7 acting on them), and the kinetic energy reaches 1.05e-4 J.
+// With the case file's r = 1.3 h and 80 m/s: 7.28e-5 J of work against 7.26e-5 J released,
+// kinetic energy 9.89e-5 J.
 TEST(EnergyBudget, SurfaceForceDoesNoMoreWorkThanTheMergerReleases3d) {
   const Case c = testing::read_shipped_case(
       "collision_head_on_3d.toml",
